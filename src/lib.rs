@@ -1,0 +1,40 @@
+//! # hump — a road-hump designer
+//!
+//! Plane (half) vehicle models crossing road humps, after "Evaluation of local humps and a new
+//! hump design" (Cairo): a 5-DOF half car with seat and a 7-DOF half truck with cab and seat,
+//! Fourier-series and standard humps, string-gauge readings, ride-comfort and safety metrics,
+//! and the paper's genetic-algorithm optimizer. The contract for every number is
+//! `docs/MODEL.md`.
+//!
+//! Layout (dependencies point one way):
+//! - [`model`]: vehicles as bodies, connections and tires → M, C, K; presets with sources.
+//! - [`profile`]: hump shapes, gauge readings and fits.
+//! - [`sim`]: time integration (exact discretisation and a closed-form path for harmonic humps).
+//! - [`metrics`]: peaks, lift-off, clearance, speed sweeps.
+//! - `web` (wasm32 only): the browser page.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod metrics;
+pub mod model;
+pub mod profile;
+pub mod sim;
+
+#[cfg(target_arch = "wasm32")]
+mod web;
+
+pub use error::{Error, Result};
+
+/// Standard gravity, m/s² (the unit "g" in the user interface).
+pub const G: f64 = 9.80665;
+
+/// km/h → m/s.
+pub fn kmh_to_ms(v_kmh: f64) -> f64 {
+    v_kmh / 3.6
+}
+
+/// m/s → km/h.
+pub fn ms_to_kmh(v_ms: f64) -> f64 {
+    v_ms * 3.6
+}

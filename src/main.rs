@@ -1,0 +1,2 @@
+//! The `hump` command line (being written).
+fn main() {}
