@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds the page in release mode and serves it on http://127.0.0.1:8080/ (rebuilding on
+# changes). Installs missing tools first (scripts/setup.sh). Ctrl-C stops it.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+bash scripts/setup.sh
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+
+ADDRESS="127.0.0.1"
+PORT="8080"
+printf '\nThe designer: http://%s:%s/  (first build takes a few minutes; Ctrl-C to stop)\n\n' "$ADDRESS" "$PORT"
+exec trunk serve --release --offline --address "$ADDRESS" --port "$PORT"

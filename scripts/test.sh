@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Every check, in the order CI runs them (.ci/run calls this). Installs missing tools first
+# (scripts/setup.sh). Stops at the first failure with a non-zero exit status.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+bash scripts/setup.sh
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+
+WASM_TARGET="wasm32-unknown-unknown"
+export CHROMEDRIVER="${CHROMEDRIVER:-/usr/bin/chromedriver}"
+
+step() { printf '\n==> %s\n' "$*"; }
+
+# End-to-end tests of the built page (dist/ served on 127.0.0.1, Chromium driven through
+# chromedriver). Runs only once tests/e2e exists; whoever adds it fills in the command here.
+run_e2e_tests() {
+    if [[ ! -e tests/e2e ]]; then
+        step "end-to-end tests: skipped (no tests/e2e yet)"
+        return 0
+    fi
+    step "end-to-end tests (tests/e2e)"
+    printf 'tests/e2e exists but run_e2e_tests in scripts/test.sh has no command for it yet\n' >&2
+    return 1
+}
+
+step "format"
+cargo fmt --all -- --check
+
+step "clippy (native, all targets)"
+cargo clippy --all-targets -- -D warnings
+
+step "clippy ($WASM_TARGET, lib)"
+cargo clippy --target "$WASM_TARGET" --lib -- -D warnings
+
+step "docs"
+RUSTDOCFLAGS="-Dwarnings" cargo doc --no-deps
+
+step "benchmarks build (not run)"
+cargo bench --no-run
+
+step "release bundle: trunk build --release --offline"
+trunk build --release --offline
+
+run_e2e_tests
+
+# The browser tests build the library alone, as the bundle does (--no-default-features drops
+# the native `hump` bin, whose wasm32 file would collide with the library's).
+step "browser tests ($WASM_TARGET, headless Chromium)"
+cargo test --target "$WASM_TARGET" --no-default-features --test web
+
+# Last, so that the closing lines are the test runner's summary.
+step "native tests (unit, integration, doc)"
+cargo test
