@@ -78,7 +78,11 @@ pub enum Error {
 impl Error {
     /// Shorthand for [`Error::InvalidParameter`].
     pub fn invalid(field: impl Into<String>, value: f64, reason: impl Into<String>) -> Self {
-        Error::InvalidParameter { field: field.into(), value, reason: reason.into() }
+        Error::InvalidParameter {
+            field: field.into(),
+            value,
+            reason: reason.into(),
+        }
     }
 }
 

@@ -127,7 +127,11 @@ impl Layout {
     /// Checks every value and index; errors name the element.
     pub fn validate(&self) -> Result<()> {
         if self.bodies.is_empty() {
-            return Err(Error::invalid("bodies", 0.0, "a vehicle needs at least one body"));
+            return Err(Error::invalid(
+                "bodies",
+                0.0,
+                "a vehicle needs at least one body",
+            ));
         }
         for b in &self.bodies {
             positive(&format!("{}.mass", b.name), b.mass)?;

@@ -71,8 +71,10 @@ impl Vehicle {
 
     /// Reads a vehicle JSON file (MODEL.md 6): `kind` selects car or truck.
     pub fn from_json(text: &str) -> Result<Vehicle> {
-        let v: Value = serde_json::from_str(text)
-            .map_err(|e| Error::Parse { context: "vehicle JSON".into(), message: e.to_string() })?;
+        let v: Value = serde_json::from_str(text).map_err(|e| Error::Parse {
+            context: "vehicle JSON".into(),
+            message: e.to_string(),
+        })?;
         Self::from_value(&v)
     }
 
@@ -85,7 +87,10 @@ impl Vehicle {
                 context: "vehicle".into(),
                 message: format!("`kind` must be \"car\" or \"truck\", got \"{other}\""),
             }),
-            None => Err(Error::MissingKey { key: "kind".into(), context: "vehicle".into() }),
+            None => Err(Error::MissingKey {
+                key: "kind".into(),
+                context: "vehicle".into(),
+            }),
         }
     }
 
@@ -213,22 +218,44 @@ impl VehicleModel {
         for (b, body) in layout.bodies.iter().enumerate() {
             f[asm.z_dof[b]] = -body.mass * crate::G;
         }
-        let static_q = asm.stiffness.clone().lu().solve(&f).ok_or_else(|| Error::Numerical {
-            what: "static equilibrium".into(),
-            reason: "the stiffness matrix is singular (a body is not held by any spring)".into(),
-        })?;
+        let static_q = asm
+            .stiffness
+            .clone()
+            .lu()
+            .solve(&f)
+            .ok_or_else(|| Error::Numerical {
+                what: "static equilibrium".into(),
+                reason: "the stiffness matrix is singular (a body is not held by any spring)"
+                    .into(),
+            })?;
         let static_loads_n = layout
             .tires
             .iter()
             .map(|t| -t.stiffness * static_q[asm.z_dof[t.wheel]])
             .collect();
         if roles.tires.iter().any(|&t| t >= layout.tires.len())
-            || roles.suspensions.iter().any(|&c| c >= layout.connections.len())
-            || [roles.seat, roles.reported_body, roles.chassis].iter().any(|&b| b >= layout.bodies.len())
+            || roles
+                .suspensions
+                .iter()
+                .any(|&c| c >= layout.connections.len())
+            || [roles.seat, roles.reported_body, roles.chassis]
+                .iter()
+                .any(|&b| b >= layout.bodies.len())
         {
-            return Err(Error::invalid("roles", 0.0, "refers to an element the layout lacks"));
+            return Err(Error::invalid(
+                "roles",
+                0.0,
+                "refers to an element the layout lacks",
+            ));
         }
-        Ok(VehicleModel { name: name.into(), layout, asm, roles, static_loads_n, static_q })
+        Ok(VehicleModel {
+            name: name.into(),
+            layout,
+            asm,
+            roles,
+            static_loads_n,
+            static_q,
+        })
     }
 
     /// Total weight, N.
@@ -280,11 +307,21 @@ impl VehicleModel {
             let (imax, _) = phi
                 .iter()
                 .enumerate()
-                .fold((0, 0.0f64), |(bi, bv), (j, v)| if v.abs() > bv { (j, v.abs()) } else { (bi, bv) });
+                .fold((0, 0.0f64), |(bi, bv), (j, v)| {
+                    if v.abs() > bv {
+                        (j, v.abs())
+                    } else {
+                        (bi, bv)
+                    }
+                });
             let scale = phi[imax];
             shapes.push(phi.iter().map(|v| v / scale).collect());
         }
-        Ok(Modes { frequencies_hz: freqs, shapes, dofs: self.dof_names() })
+        Ok(Modes {
+            frequencies_hz: freqs,
+            shapes,
+            dofs: self.dof_names(),
+        })
     }
 
     /// First undamped natural frequency, rad/s.

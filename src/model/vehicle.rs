@@ -51,14 +51,18 @@ fn read_object(text_or_value: &Value, kind: &str, keys: &[&str]) -> Result<Vec<f
     })?;
     for k in obj.keys() {
         if k != "kind" && !keys.contains(&k.as_str()) {
-            return Err(Error::UnknownKey { key: k.clone(), context: kind.to_string() });
+            return Err(Error::UnknownKey {
+                key: k.clone(),
+                context: kind.to_string(),
+            });
         }
     }
     keys.iter()
         .map(|&k| {
-            let v = obj
-                .get(k)
-                .ok_or_else(|| Error::MissingKey { key: k.to_string(), context: kind.to_string() })?;
+            let v = obj.get(k).ok_or_else(|| Error::MissingKey {
+                key: k.to_string(),
+                context: kind.to_string(),
+            })?;
             v.as_f64().ok_or_else(|| Error::Parse {
                 context: format!("{kind}.{k}"),
                 message: format!("expected a number, got {v}"),
@@ -217,19 +221,65 @@ impl HalfCar {
         let p = |b, x| Point { body: b, offset: x };
         Layout {
             bodies: vec![
-                Body { name: "seat".into(), mass: self.m_s, inertia: None },
-                Body { name: "body".into(), mass: self.m_b, inertia: Some(self.i_b) },
-                Body { name: "front wheel".into(), mass: self.m_wf, inertia: None },
-                Body { name: "rear wheel".into(), mass: self.m_wr, inertia: None },
+                Body {
+                    name: "seat".into(),
+                    mass: self.m_s,
+                    inertia: None,
+                },
+                Body {
+                    name: "body".into(),
+                    mass: self.m_b,
+                    inertia: Some(self.i_b),
+                },
+                Body {
+                    name: "front wheel".into(),
+                    mass: self.m_wf,
+                    inertia: None,
+                },
+                Body {
+                    name: "rear wheel".into(),
+                    mass: self.m_wr,
+                    inertia: None,
+                },
             ],
             connections: vec![
-                Connection { name: "seat".into(), a: p(seat, 0.0), b: p(body, self.b3), stiffness: self.k_d, damping: self.c_d },
-                Connection { name: "front suspension".into(), a: p(body, self.b1), b: p(wf, 0.0), stiffness: self.k_sf, damping: self.c_sf },
-                Connection { name: "rear suspension".into(), a: p(body, -self.b2), b: p(wr, 0.0), stiffness: self.k_sr, damping: self.c_sr },
+                Connection {
+                    name: "seat".into(),
+                    a: p(seat, 0.0),
+                    b: p(body, self.b3),
+                    stiffness: self.k_d,
+                    damping: self.c_d,
+                },
+                Connection {
+                    name: "front suspension".into(),
+                    a: p(body, self.b1),
+                    b: p(wf, 0.0),
+                    stiffness: self.k_sf,
+                    damping: self.c_sf,
+                },
+                Connection {
+                    name: "rear suspension".into(),
+                    a: p(body, -self.b2),
+                    b: p(wr, 0.0),
+                    stiffness: self.k_sr,
+                    damping: self.c_sr,
+                },
             ],
             tires: vec![
-                Tire { name: "front tire".into(), wheel: wf, lag: 0.0, stiffness: self.k_tf, damping: self.c_tf },
-                Tire { name: "rear tire".into(), wheel: wr, lag: self.b1 + self.b2, stiffness: self.k_tr, damping: self.c_tr },
+                Tire {
+                    name: "front tire".into(),
+                    wheel: wf,
+                    lag: 0.0,
+                    stiffness: self.k_tf,
+                    damping: self.c_tf,
+                },
+                Tire {
+                    name: "rear tire".into(),
+                    wheel: wr,
+                    lag: self.b1 + self.b2,
+                    stiffness: self.k_tr,
+                    damping: self.c_tr,
+                },
             ],
         }
     }
@@ -246,22 +296,84 @@ impl HalfTruck {
         let p = |b, x| Point { body: b, offset: x };
         Layout {
             bodies: vec![
-                Body { name: "seat".into(), mass: self.m_s, inertia: None },
-                Body { name: "cab".into(), mass: self.m_c, inertia: Some(self.i_c) },
-                Body { name: "body".into(), mass: self.m_b, inertia: Some(self.i_b) },
-                Body { name: "front axle".into(), mass: self.m_wf, inertia: None },
-                Body { name: "rear axle".into(), mass: self.m_wr, inertia: None },
+                Body {
+                    name: "seat".into(),
+                    mass: self.m_s,
+                    inertia: None,
+                },
+                Body {
+                    name: "cab".into(),
+                    mass: self.m_c,
+                    inertia: Some(self.i_c),
+                },
+                Body {
+                    name: "body".into(),
+                    mass: self.m_b,
+                    inertia: Some(self.i_b),
+                },
+                Body {
+                    name: "front axle".into(),
+                    mass: self.m_wf,
+                    inertia: None,
+                },
+                Body {
+                    name: "rear axle".into(),
+                    mass: self.m_wr,
+                    inertia: None,
+                },
             ],
             connections: vec![
-                Connection { name: "seat".into(), a: p(seat, 0.0), b: p(cab, self.s), stiffness: self.k_d, damping: self.c_d },
-                Connection { name: "front cab mount".into(), a: p(cab, self.c1), b: p(body, self.e + self.c1), stiffness: self.k_cf, damping: self.c_cf },
-                Connection { name: "rear cab mount".into(), a: p(cab, -self.c2), b: p(body, self.e - self.c2), stiffness: self.k_cr, damping: self.c_cr },
-                Connection { name: "front suspension".into(), a: p(body, self.b1), b: p(wf, 0.0), stiffness: self.k_sf, damping: self.c_sf },
-                Connection { name: "rear suspension".into(), a: p(body, -self.b2), b: p(wr, 0.0), stiffness: self.k_sr, damping: self.c_sr },
+                Connection {
+                    name: "seat".into(),
+                    a: p(seat, 0.0),
+                    b: p(cab, self.s),
+                    stiffness: self.k_d,
+                    damping: self.c_d,
+                },
+                Connection {
+                    name: "front cab mount".into(),
+                    a: p(cab, self.c1),
+                    b: p(body, self.e + self.c1),
+                    stiffness: self.k_cf,
+                    damping: self.c_cf,
+                },
+                Connection {
+                    name: "rear cab mount".into(),
+                    a: p(cab, -self.c2),
+                    b: p(body, self.e - self.c2),
+                    stiffness: self.k_cr,
+                    damping: self.c_cr,
+                },
+                Connection {
+                    name: "front suspension".into(),
+                    a: p(body, self.b1),
+                    b: p(wf, 0.0),
+                    stiffness: self.k_sf,
+                    damping: self.c_sf,
+                },
+                Connection {
+                    name: "rear suspension".into(),
+                    a: p(body, -self.b2),
+                    b: p(wr, 0.0),
+                    stiffness: self.k_sr,
+                    damping: self.c_sr,
+                },
             ],
             tires: vec![
-                Tire { name: "front tire".into(), wheel: wf, lag: 0.0, stiffness: self.k_tf, damping: self.c_tf },
-                Tire { name: "rear tire".into(), wheel: wr, lag: self.b1 + self.b2, stiffness: self.k_tr, damping: self.c_tr },
+                Tire {
+                    name: "front tire".into(),
+                    wheel: wf,
+                    lag: 0.0,
+                    stiffness: self.k_tf,
+                    damping: self.c_tf,
+                },
+                Tire {
+                    name: "rear tire".into(),
+                    wheel: wr,
+                    lag: self.b1 + self.b2,
+                    stiffness: self.k_tr,
+                    damping: self.c_tr,
+                },
             ],
         }
     }
