@@ -1,1 +1,69 @@
-fn main() {}
+//! Benchmark harness (prints figures; not a timed test): one car + truck sweep at 5–100 km/h
+//! step 5 for a 5-term Fourier hump (paper Case I), as the optimizer evaluates it, and the
+//! full-figure sweep the page draws (both vehicles, 5–120 km/h step 1).
+//!
+//! Run: `cargo bench --bench sweep`.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use hump::metrics::{speed_grid, Evaluator};
+use hump::model::Vehicle;
+use hump::profile::preset;
+
+fn time<F: FnMut()>(label: &str, iters: usize, mut f: F) -> f64 {
+    // Warm up, then take the best of 5 rounds of `iters` runs (least disturbed by other load).
+    for _ in 0..iters.min(20) {
+        f();
+    }
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        for _ in 0..iters {
+            f();
+        }
+        best = best.min(t0.elapsed().as_secs_f64() / iters as f64);
+    }
+    println!("{label:<64} {:>10.1} µs", best * 1e6);
+    best
+}
+
+fn main() {
+    let car = Evaluator::new(&Vehicle::preset("car").expect("preset")).expect("car");
+    let truck = Evaluator::new(&Vehicle::preset("truck").expect("preset")).expect("truck");
+    let hump = preset("case1").expect("preset");
+    let grid = speed_grid(5.0, 100.0, 5.0).expect("grid");
+    time("objective sweep: car + truck, 20 speeds, peak seat acceleration", 200, || {
+        for ev in [&car, &truck] {
+            for &s in &grid {
+                let r = ev.peak_seat(black_box(&hump), s).expect("eval");
+                black_box(r);
+            }
+        }
+    });
+    time("constrained objective: car + truck, 20 speeds, seat + tire loads", 200, || {
+        for ev in [&car, &truck] {
+            for &s in &grid {
+                black_box(ev.seat_and_loads(black_box(&hump), s).expect("eval"));
+            }
+        }
+    });
+    time("full report sweep: car + truck, 20 speeds, every figure + gap", 50, || {
+        for ev in [&car, &truck] {
+            black_box(ev.sweep(black_box(&hump), &grid).expect("sweep"));
+        }
+    });
+    let page = speed_grid(5.0, 120.0, 1.0).expect("grid");
+    time("page sweep: car + truck, 116 speeds, every figure + gap", 10, || {
+        for ev in [&car, &truck] {
+            black_box(ev.sweep(black_box(&hump), &page).expect("sweep"));
+        }
+    });
+    let std_hump = preset("round-top").expect("preset");
+    time("general engine: car + truck, 20 speeds (round-top arc)", 3, || {
+        for ev in [&car, &truck] {
+            black_box(ev.sweep(black_box(&std_hump), &grid).expect("sweep"));
+        }
+    });
+    println!("(machine: {} logical cores)", std::thread::available_parallelism().map_or(0, |n| n.get()));
+}

@@ -98,7 +98,7 @@ impl SpeedSweep {
 pub struct EvalOptions {
     /// Options of the general engine.
     pub sim: SimOptions,
-    /// Sample step of the closed-form path, s (default 0.004).
+    /// Largest sample step of the closed-form path, s (default 0.01; smaller when the fastest mode or road harmonic needs 8 samples a period).
     pub closed_form_step_s: f64,
     /// Use the closed-form path for harmonic humps (default true).
     pub closed_form: bool,
@@ -213,6 +213,11 @@ impl Evaluator {
             ex.abs_max[probe::SEAT_ACC],
             [ex.min[probe::LOAD_FRONT], ex.min[probe::LOAD_REAR]],
         ))
+    }
+
+    /// Peak seat acceleration only (m/s²): the optimizer's objective without constraints.
+    pub fn peak_seat(&self, profile: &Profile, speed_kmh: f64) -> Result<f64> {
+        Ok(self.extremes(profile, speed_kmh, Want::Seat)?.abs_max[probe::SEAT_ACC])
     }
 
     fn to_report(&self, ex: &Extremes, speed_kmh: f64) -> CrossingReport {

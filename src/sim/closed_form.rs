@@ -44,7 +44,9 @@ pub struct Modal {
 /// What a closed-form crossing computes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Want {
-    /// Seat acceleration and tire loads only (the optimizer's objective and lift-off).
+    /// Seat acceleration only (the optimizer's objective).
+    Seat,
+    /// Seat acceleration and tire loads (the optimizer with lift-off constraints).
     SeatAndLoads,
     /// Every probe and the underbody gap.
     All,
@@ -120,11 +122,6 @@ impl Tracker {
             n: 0,
             t_min: f64::NAN,
         }
-    }
-
-    /// Forgets the previous samples (the next parabola starts afresh).
-    pub(crate) fn reset(&mut self) {
-        self.n = 0;
     }
 
     /// Feeds one sample; updates the largest |y| and the smallest y (refined when `refine`).
@@ -270,27 +267,20 @@ impl Modal {
         &self.ss
     }
 
-    /// Extremes of a crossing at speed `v` (m/s) of a hump given as harmonics, sampled every
-    /// `dt` seconds.
-    pub fn extremes(
-        &self,
-        h: &Harmonics,
-        profile: &Profile,
-        v: f64,
-        dt: f64,
-        want: Want,
-    ) -> Result<Extremes> {
+    /// Extremes of a crossing at speed `v` (m/s) of a hump given as harmonics. Samples are
+    /// taken every `dt` seconds at most (less when the vehicle's or the road's highest frequency
+    /// needs it: at least 8 samples per period); every local extreme within 15 % of the largest
+    /// sampled one is then refined by Newton's method on the exact closed form.
+    pub fn extremes(&self, h: &Harmonics, profile: &Profile, v: f64, dt: f64, want: Want) -> Result<Extremes> {
         if !(v.is_finite() && v > 0.0) {
-            return Err(Error::invalid(
-                "speed",
-                v * 3.6,
-                "must be a finite speed > 0 km/h",
-            ));
+            return Err(Error::invalid("speed", v * 3.6, "must be a finite speed > 0 km/h"));
         }
         crate::error::positive("dt", dt)?;
         let ns = self.lambda.len();
+        let nu = self.upper.len();
         let t_hump = h.length_m / v;
         let tau = self.wheelbase / v;
+        let rear_exit = tau + t_hump;
         // Harmonics r: ω_r and complex amplitude a_r (input = Re(a_r e^{iω_r s}), s from entry).
         let mut om = Vec::with_capacity(h.terms.len() + 1);
         let mut amp = Vec::with_capacity(h.terms.len() + 1);
@@ -303,225 +293,289 @@ impl Modal {
             amp.push(C64::new(c, -s));
         }
         let nr = om.len();
-        // Per tire j and harmonic r: modal particular amplitudes E (2n) for the complex input
-        // with the tire's delay folded in, and probe coefficients β.
-        let probes: Vec<usize> = match want {
-            Want::All => (0..probe::COUNT).collect(),
-            Want::SeatAndLoads => vec![probe::SEAT_ACC, probe::LOAD_FRONT, probe::LOAD_REAR],
+        let probes: &[usize] = match want {
+            Want::All => &[0, 1, 2, 3, 4, 5, 6, 7, 8],
+            Want::SeatAndLoads => &[probe::SEAT_ACC, probe::LOAD_FRONT, probe::LOAD_REAR],
+            Want::Seat => &[probe::SEAT_ACC],
         };
         let np = probes.len();
-        let mut e = vec![vec![vec![C64::new(0.0, 0.0); ns]; nr]; 2];
-        let mut beta = vec![vec![vec![C64::new(0.0, 0.0); nr]; np]; 2];
+        let is_load = |p: usize| p == probe::LOAD_FRONT || p == probe::LOAD_REAR;
+        // Step: at least 8 samples per period of the fastest mode or harmonic.
+        let f_max = self
+            .upper
+            .iter()
+            .map(|&(k, _)| self.lambda[k].norm())
+            .chain(om.iter().copied())
+            .fold(0.0f64, f64::max)
+            / (2.0 * std::f64::consts::PI);
+        let dt = dt.min(1.0 / (8.0 * f_max.max(1e-9)));
+        // Modal particular amplitudes E[j][r][k] for tire j's complex input (delay folded in),
+        // and probe coefficients β[j][pi][r].
+        let c0 = C64::new(0.0, 0.0);
+        let mut e = vec![c0; 2 * nr * ns];
+        let mut beta = vec![c0; 2 * np * nr];
         for j in 0..2 {
             let delay = if j == 0 { 0.0 } else { tau };
             for r in 0..nr {
                 let io = C64::new(0.0, om[r]);
                 let ur = amp[r] * C64::from_polar(1.0, -om[r] * delay);
+                let er = &mut e[(j * nr + r) * ns..(j * nr + r + 1) * ns];
                 for k in 0..ns {
-                    e[j][r][k] = self.bt[k][j] * ur / (io - self.lambda[k]);
+                    er[k] = self.bt[k][j] * ur / (io - self.lambda[k]);
                 }
                 for (pi, &p) in probes.iter().enumerate() {
-                    let mut b: C64 = (0..ns).map(|k| self.w[p][k] * e[j][r][k]).sum();
-                    b += (self.pu[p][j] + io * self.pud[p][j]) * ur;
-                    beta[j][pi][r] = b;
+                    let mut b = (self.pu[p][j] + io * self.pud[p][j]) * ur;
+                    for k in 0..ns {
+                        b += self.w[p][k] * er[k];
+                    }
+                    beta[(j * np + pi) * nr + r] = b;
                 }
             }
         }
-        // Modal particular state (real part, upper modes) at time t for the active tires.
-        let eta_p = |t: f64, active: [bool; 2], k: usize| -> C64 {
-            let kb = self.partner[k];
-            let mut s = C64::new(0.0, 0.0);
-            for j in 0..2 {
-                if !active[j] {
-                    continue;
-                }
-                for r in 0..nr {
-                    let ph = C64::from_polar(1.0, om[r] * t);
-                    s += 0.5 * (e[j][r][k] * ph + (e[j][r][kb] * ph).conj());
-                }
-            }
-            s
-        };
-        let mut cuts = [0.0, t_hump, tau, tau + t_hump];
+        // Segments between wheel entries and exits, each with its free modal state at its start
+        // (continuity of the state) and its harmonic coefficients.
+        let mut cuts = [0.0, t_hump, tau, rear_exit, f64::INFINITY];
         cuts.sort_by(f64::total_cmp);
-        let rear_exit = tau + t_hump;
-        let ub = if want == Want::All {
-            Some(Underbody::new(&self.ss, profile))
-        } else {
-            None
-        };
-        let mut ex = Extremes::new();
-        let mut trackers = vec![Tracker::new(); np];
-        let load_idx: Vec<Option<usize>> = [probe::LOAD_FRONT, probe::LOAD_REAR]
+        let wup: Vec<C64> = probes
             .iter()
-            .map(|l| probes.iter().position(|p| p == l))
-            .collect();
-        let zi = probes.iter().position(|&p| p == probe::CHASSIS_Z);
-        let ti = probes.iter().position(|&p| p == probe::CHASSIS_THETA);
-        let nu = self.upper.len();
-        // Free modal state η_h (upper modes) at time t0.
-        let mut eta_h = vec![C64::new(0.0, 0.0); nu];
-        let mut t0 = 0.0;
-        let mut active_prev = [false, false];
-        let mut y = vec![0.0; np];
-        let mut ph_m = vec![C64::new(0.0, 0.0); nu];
-        let mut ph_h = vec![C64::new(0.0, 0.0); nr];
-        let mu: Vec<C64> = self
-            .upper
-            .iter()
-            .map(|&(k, _)| (self.lambda[k] * dt).exp())
-            .collect();
-        let rho: Vec<C64> = om.iter().map(|&o| C64::from_polar(1.0, o * dt)).collect();
-        let mut coef_h = vec![vec![C64::new(0.0, 0.0); nr]; np];
-        let wup: Vec<Vec<C64>> = probes
-            .iter()
-            .map(|&p| {
-                self.upper
-                    .iter()
-                    .map(|&(k, wt)| self.w[p][k] * wt)
-                    .collect()
-            })
+            .flat_map(|&p| self.upper.iter().map(move |&(k, wt)| self.w[p][k] * wt))
             .collect();
         let offsets: Vec<f64> = probes.iter().map(|&p| self.offset[p]).collect();
-        // Probe values from the current phasors.
-        let eval =
-            |ph_m: &[C64], ph_h: &[C64], coef_h: &[Vec<C64>], forced: bool, y: &mut [f64]| {
-                for pi in 0..np {
-                    let mut s = offsets[pi];
-                    let w = &wup[pi];
-                    for u in 0..nu {
-                        s += w[u].re * ph_m[u].re - w[u].im * ph_m[u].im;
-                    }
-                    if forced {
-                        let c = &coef_h[pi];
-                        for r in 0..nr {
-                            s += c[r].re * ph_h[r].re - c[r].im * ph_h[r].im;
-                        }
-                    }
-                    y[pi] = s;
-                }
-            };
-        let record = |t: f64, y: &[f64], ex: &mut Extremes, trackers: &mut [Tracker]| {
-            for pi in 0..np {
-                let p = probes[pi];
-                trackers[pi].push(t, y[pi], &mut ex.abs_max[p], &mut ex.min[p], true);
-            }
-            for (w, li) in load_idx.iter().enumerate() {
-                if let Some(li) = *li {
-                    if ex.liftoff_s[w].is_none() && y[li] <= 0.0 {
-                        ex.liftoff_s[w] = Some(t);
-                    }
-                }
-            }
-            if let (Some(ub), Some(zi), Some(ti)) = (&ub, zi, ti) {
-                let (g, xi) = ub.min_gap(y[zi], y[ti], v * t);
-                if g < ex.min_gap.0 {
-                    ex.min_gap = (g, t, xi);
-                }
-            }
-            ex.samples += 1;
-        };
-        let mut j = 0usize; // next grid index
-        for seg in 0..=cuts.len() {
-            let ta = if seg == 0 { 0.0 } else { cuts[seg - 1] };
-            let tb = if seg < cuts.len() {
-                cuts[seg]
-            } else {
-                f64::INFINITY
-            };
+        let mut segs: Vec<Segment> = Vec::with_capacity(5);
+        let mut eta = vec![c0; nu];
+        let mut t0 = 0.0;
+        let mut active_prev = [false, false];
+        let mut ph = vec![c0; nr];
+        for w in cuts.windows(2) {
+            let (ta, tb) = (w[0], w[1]);
             if tb <= ta {
                 continue;
             }
-            let mid = if tb.is_finite() {
-                0.5 * (ta + tb)
-            } else {
-                ta + 1.0
-            };
+            let mid = if tb.is_finite() { 0.5 * (ta + tb) } else { ta + 1.0 };
             let active = [mid < t_hump, mid >= tau && mid < rear_exit];
-            let forced = active[0] || active[1];
-            // Continuity at ta: total modal state from the previous segment, minus the new
-            // particular part.
+            for r in 0..nr {
+                ph[r] = C64::from_polar(1.0, om[r] * ta);
+            }
             for (u, &(k, _)) in self.upper.iter().enumerate() {
-                let free = eta_h[u] * (self.lambda[k] * (ta - t0)).exp();
-                eta_h[u] = free + eta_p(ta, active_prev, k) - eta_p(ta, active, k);
+                let kb = self.partner[k];
+                let mut jump = c0;
+                for j in 0..2 {
+                    let sign = match (active_prev[j], active[j]) {
+                        (true, false) => 1.0,
+                        (false, true) => -1.0,
+                        _ => continue,
+                    };
+                    for r in 0..nr {
+                        let ek = e[(j * nr + r) * ns + k] * ph[r];
+                        let ekb = e[(j * nr + r) * ns + kb] * ph[r];
+                        jump += sign * 0.5 * (ek + ekb.conj());
+                    }
+                }
+                eta[u] = eta[u] * (self.lambda[k] * (ta - t0)).exp() + jump;
             }
             t0 = ta;
             active_prev = active;
-            for (pi, row) in coef_h.iter_mut().enumerate() {
-                for r in 0..nr {
-                    row[r] = C64::new(0.0, 0.0);
-                    for (jj, act) in active.iter().enumerate() {
-                        if *act {
-                            row[r] += beta[jj][pi][r];
-                        }
+            let mut coef = vec![c0; np * nr];
+            for (j, act) in active.iter().enumerate() {
+                if *act {
+                    for i in 0..np * nr {
+                        coef[i] += beta[j * np * nr + i];
                     }
                 }
             }
-            let set_phasors = |t: f64, ph_m: &mut [C64], ph_h: &mut [C64]| {
+            segs.push(Segment { ta, tb, forced: active[0] || active[1], eta: eta.clone(), coef });
+        }
+        let ub = if want == Want::All { Some(Underbody::new(&self.ss, profile)) } else { None };
+        let zi = probes.iter().position(|&p| p == probe::CHASSIS_Z);
+        let ti = probes.iter().position(|&p| p == probe::CHASSIS_THETA);
+        let mu: Vec<C64> = self.upper.iter().map(|&(k, _)| (self.lambda[k] * dt).exp()).collect();
+        let rho: Vec<C64> = om.iter().map(|&o| C64::from_polar(1.0, o * dt)).collect();
+        let mut ex = Extremes::new();
+        // Per probe: the last two samples, and candidates (segment, t, value) for refinement.
+        let mut last = vec![(f64::NAN, f64::NAN); np];
+        let mut cands: Vec<(usize, usize, f64, bool, f64)> = Vec::new(); // (probe, segment, t, is_min, sampled value)
+        let mut y = vec![0.0; np];
+        let mut ph_m = vec![c0; nu];
+        let mut ph_h = vec![c0; nr];
+        let mut j = 0usize;
+        for (si, seg) in segs.iter().enumerate() {
+            for l in last.iter_mut() {
+                *l = (f64::NAN, f64::NAN);
+            }
+            let set = |t: f64, ph_m: &mut [C64], ph_h: &mut [C64]| {
                 for (u, &(k, _)) in self.upper.iter().enumerate() {
-                    ph_m[u] = eta_h[u] * (self.lambda[k] * (t - ta)).exp();
+                    ph_m[u] = seg.eta[u] * (self.lambda[k] * (t - seg.ta)).exp();
                 }
                 for r in 0..nr {
                     ph_h[r] = C64::from_polar(1.0, om[r] * t);
                 }
             };
-            // The input may kink at ta: parabolas start afresh, with an exact sample at ta.
-            for tr in trackers.iter_mut() {
-                tr.reset();
-            }
-            set_phasors(ta, &mut ph_m, &mut ph_h);
-            eval(&ph_m, &ph_h, &coef_h, forced, &mut y);
-            record(ta, &y, &mut ex, &mut trackers);
-            while (j as f64) * dt <= ta {
+            while (j as f64) * dt <= seg.ta {
                 j += 1;
             }
-            let mut tj = j as f64 * dt;
-            set_phasors(tj, &mut ph_m, &mut ph_h);
+            let mut tj = seg.ta;
+            let mut prev_t = [f64::NAN; 2];
+            set(tj, &mut ph_m, &mut ph_h);
             let mut count = 0usize;
-            while tj < tb {
-                eval(&ph_m, &ph_h, &coef_h, forced, &mut y);
-                record(tj, &y, &mut ex, &mut trackers);
-                for u in 0..nu {
-                    ph_m[u] *= mu[u];
+            let mut first = true;
+            loop {
+                // Evaluate every probe at tj from the phasors.
+                for pi in 0..np {
+                    let mut sum = offsets[pi];
+                    let w = &wup[pi * nu..(pi + 1) * nu];
+                    for u in 0..nu {
+                        sum += w[u].re * ph_m[u].re - w[u].im * ph_m[u].im;
+                    }
+                    if seg.forced {
+                        let c = &seg.coef[pi * nr..(pi + 1) * nr];
+                        for r in 0..nr {
+                            sum += c[r].re * ph_h[r].re - c[r].im * ph_h[r].im;
+                        }
+                    }
+                    y[pi] = sum;
+                    let p = probes[pi];
+                    let (y2, y1) = last[pi];
+                    if sum.abs() > ex.abs_max[p] {
+                        ex.abs_max[p] = sum.abs();
+                    }
+                    if sum < ex.min[p] {
+                        ex.min[p] = sum;
+                    }
+                    // A local extreme at the previous sample becomes a candidate.
+                    if y1.is_finite() && y2.is_finite() {
+                        if y1.abs() >= y2.abs() && y1.abs() >= sum.abs() && y1.abs() >= 0.85 * ex.abs_max[p] {
+                            cands.push((pi, si, prev_t[1], false, y1));
+                        }
+                        if is_load(p) && y1 <= y2 && y1 <= sum && y1 <= ex.min[p] + 0.15 * (offsets[pi] - ex.min[p]).abs() + 1e-9 {
+                            cands.push((pi, si, prev_t[1], true, y1));
+                        }
+                    }
+                    last[pi] = (y1, sum);
                 }
-                if forced {
-                    for r in 0..nr {
-                        ph_h[r] *= rho[r];
+                if let (Some(ub), Some(zi), Some(ti)) = (&ub, zi, ti) {
+                    let (g, xi) = ub.min_gap(y[zi], y[ti], v * tj);
+                    if g < ex.min_gap.0 {
+                        ex.min_gap = (g, tj, xi);
                     }
                 }
-                j += 1;
-                tj = j as f64 * dt;
+                for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR].into_iter().enumerate() {
+                    if let Some(li) = probes.iter().position(|&q| q == p) {
+                        if ex.liftoff_s[w].is_none() && y[li] <= 0.0 {
+                            ex.liftoff_s[w] = Some(tj);
+                        }
+                    }
+                }
+                ex.samples += 1;
+                prev_t = [prev_t[1], tj];
+                if tj >= seg.tb {
+                    break;
+                }
+                // Next sample: the grid, then the segment's end (its left limit) exactly.
+                if first {
+                    first = false;
+                    tj = j as f64 * dt;
+                    set(tj, &mut ph_m, &mut ph_h);
+                } else {
+                    for u in 0..nu {
+                        ph_m[u] *= mu[u];
+                    }
+                    if seg.forced {
+                        for r in 0..nr {
+                            ph_h[r] *= rho[r];
+                        }
+                    }
+                    j += 1;
+                    tj = j as f64 * dt;
+                }
+                if tj >= seg.tb {
+                    tj = seg.tb;
+                    set(tj, &mut ph_m, &mut ph_h);
+                }
                 count += 1;
                 // After the rear exit: stop once a bound on the free response proves that no
                 // later sample can reach the extremes found.
-                if !tb.is_finite() && count % 16 == 0 {
+                if !seg.tb.is_finite() && count % 8 == 0 {
                     let done = (0..np).all(|pi| {
                         let p = probes[pi];
-                        let bound: f64 = (0..nu).map(|u| wup[pi][u].norm() * ph_m[u].norm()).sum();
+                        let w = &wup[pi * nu..(pi + 1) * nu];
+                        let bound: f64 = (0..nu).map(|u| w[u].norm() * ph_m[u].norm()).sum();
                         let off = offsets[pi];
-                        let hi_ok = off.abs() + bound <= ex.abs_max[p]
-                            || bound < 1e-12 * (1.0 + ex.abs_max[p]);
-                        let lo_ok = off - bound >= ex.min[p];
-                        hi_ok && lo_ok
+                        let tiny = bound < 1e-12 * (1.0 + ex.abs_max[p]);
+                        (off.abs() + bound <= ex.abs_max[p] || tiny) && (off - bound >= ex.min[p] || tiny)
                     });
                     if done || tj > rear_exit + 120.0 {
                         break;
                     }
                 }
             }
-            if tb.is_finite() {
-                // Left limit at tb (a tire load jumps there when the tire has damping).
-                set_phasors(tb, &mut ph_m, &mut ph_h);
-                eval(&ph_m, &ph_h, &coef_h, forced, &mut y);
-                record(tb, &y, &mut ex, &mut trackers);
+        }
+        // Refine the candidates on the exact closed form.
+        for &(pi, si, tc, is_min, ys) in &cands {
+            let p = probes[pi];
+            let cut = if is_min {
+                ex.min[p] + 0.15 * (offsets[pi] - ex.min[p]).abs() + 1e-9
+            } else {
+                0.85 * ex.abs_max[p]
+            };
+            if (is_min && ys > cut) || (!is_min && ys.abs() < cut) {
+                continue;
+            }
+            let seg = &segs[si];
+            let exact = |t: f64| -> (f64, f64, f64) {
+                let (mut y0, mut y1, mut y2) = (offsets[pi], 0.0, 0.0);
+                let w = &wup[pi * nu..(pi + 1) * nu];
+                for (u, &(k, _)) in self.upper.iter().enumerate() {
+                    let l = self.lambda[k];
+                    let z = w[u] * seg.eta[u] * (l * (t - seg.ta)).exp();
+                    y0 += z.re;
+                    y1 += (z * l).re;
+                    y2 += (z * l * l).re;
+                }
+                if seg.forced {
+                    let c = &seg.coef[pi * nr..(pi + 1) * nr];
+                    for r in 0..nr {
+                        let z = c[r] * C64::from_polar(1.0, om[r] * t);
+                        y0 += z.re;
+                        y1 += (z * C64::new(0.0, om[r])).re;
+                        y2 -= z.re * om[r] * om[r];
+                    }
+                }
+                (y0, y1, y2)
+            };
+            let (lo, hi) = ((tc - dt).max(seg.ta), (tc + dt).min(seg.tb));
+            let mut t = tc;
+            let mut best = ys;
+            for _ in 0..8 {
+                let (_, d1, d2) = exact(t);
+                if d2 == 0.0 {
+                    break;
+                }
+                let tn = (t - d1 / d2).clamp(lo, hi);
+                let (yn, _, _) = exact(tn);
+                let better = if is_min { yn < best } else { yn.abs() > best.abs() };
+                if better {
+                    best = yn;
+                }
+                if (tn - t).abs() < 1e-9 {
+                    break;
+                }
+                t = tn;
+            }
+            if is_min {
+                if best < ex.min[p] {
+                    ex.min[p] = best;
+                }
+            } else if best.abs() > ex.abs_max[p] {
+                ex.abs_max[p] = best.abs();
             }
         }
-        for (w, li) in load_idx.iter().enumerate() {
-            if let Some(li) = *li {
-                let p = probes[li];
-                if ex.liftoff_s[w].is_none() && ex.min[p] <= 0.0 {
-                    ex.liftoff_s[w] = Some(trackers[li].t_min);
-                }
+        for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR].into_iter().enumerate() {
+            if probes.contains(&p) && ex.liftoff_s[w].is_none() && ex.min[p] <= 0.0 {
+                // Refined below zero between samples: take the nearest candidate's time.
+                ex.liftoff_s[w] = cands
+                    .iter()
+                    .find(|c| c.3 && probes[c.0] == p)
+                    .map(|c| c.2);
             }
         }
         for p in 0..probe::COUNT {
@@ -535,4 +589,15 @@ impl Modal {
         }
         Ok(ex)
     }
+}
+
+/// One stretch between wheel entries and exits.
+struct Segment {
+    ta: f64,
+    tb: f64,
+    forced: bool,
+    /// Free modal state (upper modes) at ta.
+    eta: Vec<C64>,
+    /// Harmonic coefficients per probe and harmonic (np × nr).
+    coef: Vec<C64>,
 }
