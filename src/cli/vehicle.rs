@@ -1,0 +1,111 @@
+//! `hump vehicle` (a preset as JSON) and `hump modes` (natural frequencies, static loads).
+
+use std::fmt::Write;
+
+use clap::Args;
+use hump::model::Vehicle;
+use serde_json::json;
+
+use super::table::Table;
+use super::{input, CliResult, VehicleArg};
+
+#[derive(Args, Debug)]
+pub struct VehicleArgs {
+    /// The preset to print.
+    #[arg(value_parser = ["car", "truck"])]
+    name: String,
+}
+
+#[derive(Args, Debug)]
+pub struct ModesArgs {
+    #[command(flatten)]
+    vehicle: VehicleArg,
+    /// One JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run_vehicle(args: &VehicleArgs) -> CliResult<String> {
+    let v = Vehicle::preset(&args.name)?;
+    Ok(format!("{}\n", v.to_json()))
+}
+
+pub fn run_modes(args: &ModesArgs) -> CliResult<String> {
+    let named = input::vehicle(&args.vehicle.vehicle)?;
+    let model = named.vehicle.build()?;
+    let modes = model.modes()?;
+    let dominant: Vec<&str> = modes
+        .shapes
+        .iter()
+        .map(|s| {
+            let (i, _) = s.iter().enumerate().fold((0, 0.0f64), |(bi, bv), (j, v)| {
+                if v.abs() > bv {
+                    (j, v.abs())
+                } else {
+                    (bi, bv)
+                }
+            });
+            modes.dofs.get(i).map_or("?", String::as_str)
+        })
+        .collect();
+    let loads = &model.static_loads_n;
+    let (front, rear) = (
+        loads.first().copied().unwrap_or(f64::NAN),
+        loads.get(1).copied().unwrap_or(f64::NAN),
+    );
+    let sum: f64 = loads.iter().sum();
+    let weight = model.weight_n();
+    if args.json {
+        let v = json!({
+            "vehicle": named.vehicle.kind(),
+            "dofs": modes.dofs,
+            "natural_frequencies_hz": modes.frequencies_hz,
+            "dominant_dof": dominant,
+            "mode_shapes": modes.shapes,
+            "static_tire_load_n": {"front": front, "rear": rear},
+            "static_load_sum_n": sum,
+            "weight_n": weight,
+        });
+        return Ok(format!("{v:#}\n"));
+    }
+    let mut out = String::new();
+    writeln!(
+        out,
+        "Vehicle: {} ({} DOF: {})",
+        named.label,
+        modes.dofs.len(),
+        modes.dofs.join(", ")
+    )?;
+    writeln!(out, "\nUndamped natural frequencies")?;
+    let mut head = vec!["mode", "f, Hz", "dominant DOF"];
+    head.push("shape (largest component 1; θ in rad per m)");
+    let mut t = Table::new(&[&head], &[2, 3]);
+    for (i, ((f, d), s)) in modes
+        .frequencies_hz
+        .iter()
+        .zip(&dominant)
+        .zip(&modes.shapes)
+        .enumerate()
+    {
+        let shape: Vec<String> = s.iter().map(|c| format!("{c:+.3}")).collect();
+        t.row(vec![
+            format!("{}", i + 1),
+            format!("{f:.3}"),
+            d.to_string(),
+            shape.join(" "),
+        ]);
+    }
+    out.push_str(&t.render());
+    writeln!(out, "\nStatic tire loads")?;
+    let mut t = Table::new(&[&["", "N"]], &[0]);
+    t.row(vec!["front".into(), format!("{front:.1}")]);
+    t.row(vec!["rear".into(), format!("{rear:.1}")]);
+    t.row(vec!["sum".into(), format!("{sum:.1}")]);
+    t.row(vec![
+        format!("weight ({:.1} kg × g)", weight / hump::G),
+        format!("{weight:.1}"),
+    ]);
+    out.push_str(&t.render());
+    writeln!(out, "sum − weight = {:.3} N", sum - weight)?;
+    Ok(out)
+}
