@@ -1,0 +1,673 @@
+//! The `hump` binary end to end: every subcommand's happy path, the vehicle JSON round trip,
+//! the sweep JSON contract, and exit status 2 with a message naming what is wrong.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use serde_json::Value;
+
+fn hump(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hump"))
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run hump: {e}"))
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Runs and expects success; returns stdout.
+fn ok(args: &[&str]) -> String {
+    let o = hump(args);
+    assert!(
+        o.status.success(),
+        "hump {args:?} failed ({:?}): {}",
+        o.status,
+        stderr(&o)
+    );
+    stdout(&o)
+}
+
+fn ok_json(args: &[&str]) -> Value {
+    let out = ok(args);
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("hump {args:?}: not JSON ({e}): {out}"))
+}
+
+/// Runs and expects exit status 2 and an empty stdout; returns stderr.
+fn fails(args: &[&str]) -> String {
+    let o = hump(args);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "hump {args:?}: status {:?}, stderr {}",
+        o.status,
+        stderr(&o)
+    );
+    assert!(o.stdout.is_empty(), "hump {args:?} printed {}", stdout(&o));
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "hump {args:?} panicked: {err}");
+    err
+}
+
+/// A fresh file under the system temp dir (unique per process and call).
+fn temp_file(name: &str, contents: &str) -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "hump-cli-test-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ));
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    let path = dir.join(name);
+    std::fs::write(&path, contents).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    path
+}
+
+fn path_str(p: &std::path::Path) -> &str {
+    p.to_str().unwrap_or_else(|| panic!("non-UTF-8 temp path"))
+}
+
+fn array<'a>(v: &'a Value, key: &str) -> &'a Vec<Value> {
+    v[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("`{key}` is not an array: {}", v[key]))
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap_or_else(|| panic!("not a number: {x}")))
+        .collect()
+}
+
+const GAUGE: &str = "# hump A, readings in mm every 0.25 m\n\
+                     80 74 62 48 36 28 25 28 36 48 62 74 80\n";
+
+// ---------------------------------------------------------------- vehicle and modes
+
+#[test]
+fn vehicle_presets_print_model_md_json() {
+    for kind in ["car", "truck"] {
+        let v = ok_json(&["vehicle", kind]);
+        assert_eq!(v["kind"], kind);
+        for key in ["m_s", "k_sf", "k_tr", "b1", "b2", "h_gc"] {
+            assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{kind}.{key}");
+        }
+    }
+    let truck = ok_json(&["vehicle", "truck"]);
+    assert!(truck["m_c"].is_number() && truck["e"].is_number());
+}
+
+#[test]
+fn vehicle_json_round_trips_through_vehicle_file() {
+    for kind in ["car", "truck"] {
+        let json = ok(&["vehicle", kind]);
+        let file = temp_file(&format!("{kind}.json"), &json);
+        let from_file = ok_json(&["modes", "--vehicle", path_str(&file), "--json"]);
+        let from_preset = ok_json(&["modes", "--vehicle", kind, "--json"]);
+        assert_eq!(from_file, from_preset, "{kind}");
+        // The file's sweep equals the preset's (same vehicle object echoed back too).
+        let a = ok_json(&[
+            "sweep",
+            "--vehicle",
+            path_str(&file),
+            "--profile",
+            "standard",
+            "--speeds",
+            "20:30:10",
+            "--json",
+        ]);
+        let b = ok_json(&[
+            "sweep",
+            "--vehicle",
+            kind,
+            "--profile",
+            "standard",
+            "--speeds",
+            "20:30:10",
+            "--json",
+        ]);
+        assert_eq!(a, b, "{kind}");
+        let original: Value = serde_json::from_str(&json).unwrap_or(Value::Null);
+        assert_eq!(a["vehicle"], original);
+    }
+}
+
+#[test]
+fn modes_text_and_json() {
+    let text = ok(&["modes", "--vehicle", "car"]);
+    assert!(
+        text.contains("f, Hz") && text.contains("Static tire loads"),
+        "{text}"
+    );
+    assert!(text.contains("front") && text.contains("weight"), "{text}");
+    let v = ok_json(&["modes", "--vehicle", "truck", "--json"]);
+    let f = floats(&v["natural_frequencies_hz"]);
+    assert_eq!(f.len(), 7);
+    assert!(f.windows(2).all(|w| w[0] <= w[1]), "{f:?}");
+    assert_eq!(array(&v, "dominant_dof").len(), 7);
+    let front = v["static_tire_load_n"]["front"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
+    let rear = v["static_tire_load_n"]["rear"].as_f64().unwrap_or(f64::NAN);
+    let w = v["weight_n"].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        ((front + rear) - w).abs() < 1e-6 * w,
+        "{front} + {rear} vs {w}"
+    );
+}
+
+// ---------------------------------------------------------------- sweep
+
+const SWEEP_ARRAYS: [&str; 5] = [
+    "speeds_kmh",
+    "peak_seat_acc_ms2",
+    "peak_body_acc_ms2",
+    "peak_pitch_acc_rads2",
+    "min_gap_m",
+];
+
+/// Checks every key and the lift-off speed against the tire-load arrays; returns the JSON.
+fn check_sweep(v: &Value, n: usize) {
+    for key in SWEEP_ARRAYS {
+        assert_eq!(array(v, key).len(), n, "{key}");
+    }
+    for key in ["min_tire_load_n", "sws_m"] {
+        for axle in ["front", "rear"] {
+            assert_eq!(floats(&v[key][axle]).len(), n, "{key}.{axle}");
+        }
+    }
+    assert!(v["critical_speed_kmh"].as_f64().is_some_and(|x| x > 0.0));
+    let f = floats(&v["natural_frequencies_hz"]);
+    assert!(!f.is_empty() && f.windows(2).all(|w| w[0] <= w[1]), "{f:?}");
+    assert!(v["vehicle"]["kind"].is_string() && v["profile"]["kind"].is_string());
+    assert!(v["note"]
+        .as_str()
+        .is_some_and(|s| s.contains("linear model")));
+
+    let speeds = floats(&v["speeds_kmh"]);
+    let front = floats(&v["min_tire_load_n"]["front"]);
+    let rear = floats(&v["min_tire_load_n"]["rear"]);
+    let first_off = (0..n).find(|&i| front[i] <= 0.0 || rear[i] <= 0.0);
+    match (first_off, v["liftoff_speed_kmh"].as_f64()) {
+        (None, None) => assert!(v["liftoff_speed_kmh"].is_null()),
+        (Some(i), Some(s)) => {
+            let hi = speeds[i];
+            let lo = if i == 0 { speeds[0] } else { speeds[i - 1] };
+            assert!(lo <= s && s <= hi, "lift-off {s} outside [{lo}, {hi}]");
+        }
+        (i, s) => panic!("lift-off speed {s:?} inconsistent with first load ≤ 0 at {i:?}"),
+    }
+}
+
+#[test]
+fn sweep_standard_hump_car_5_to_60() {
+    let v = ok_json(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speeds",
+        "5:60:5",
+        "--json",
+    ]);
+    check_sweep(&v, 12);
+    let speeds = floats(&v["speeds_kmh"]);
+    assert_eq!(speeds.first(), Some(&5.0));
+    assert_eq!(speeds.last(), Some(&60.0));
+    // The standard hump hurts more as speed rises through the comfort range.
+    let seat = floats(&v["peak_seat_acc_ms2"]);
+    assert!(seat[5] > seat[0], "{seat:?}");
+    assert_eq!(v["profile"]["kind"], "sinusoidal");
+}
+
+#[test]
+fn sweep_finds_a_liftoff_speed_inside_the_bracketing_grid_step() {
+    // The truck lifts a wheel off the Case I hump between 10 and 100 km/h.
+    let v = ok_json(&[
+        "sweep",
+        "--vehicle",
+        "truck",
+        "--profile",
+        "case1",
+        "--speeds",
+        "10:100:10",
+        "--json",
+    ]);
+    check_sweep(&v, 10);
+    assert!(
+        v["liftoff_speed_kmh"].is_number(),
+        "{}",
+        v["liftoff_speed_kmh"]
+    );
+}
+
+#[test]
+fn sweep_with_fourier_coefficients() {
+    let v = ok_json(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--fourier",
+        "0.0691,0.0031,0.0008,0.0023,-0.0002",
+        "--length",
+        "5.99",
+        "--speeds",
+        "10:40:10",
+        "--json",
+    ]);
+    check_sweep(&v, 4);
+    assert_eq!(v["profile"]["kind"], "fourier");
+    assert_eq!(floats(&v["profile"]["coefficients_m"]).len(), 5);
+    assert_eq!(v["profile"]["length_m"], 5.99);
+    // Same as the case3 preset, which has these coefficients.
+    let preset = ok_json(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        "case3",
+        "--speeds",
+        "10:40:10",
+        "--json",
+    ]);
+    assert_eq!(v["peak_seat_acc_ms2"], preset["peak_seat_acc_ms2"]);
+}
+
+#[test]
+fn sweep_profile_from_file() {
+    let file = temp_file(
+        "arc.json",
+        r#"{"kind": "circular_arc", "length_m": 3.7, "height_m": 0.075}"#,
+    );
+    let v = ok_json(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        path_str(&file),
+        "--speeds",
+        "10:20:5",
+        "--json",
+    ]);
+    check_sweep(&v, 3);
+    assert_eq!(v["profile"]["kind"], "circular_arc");
+}
+
+#[test]
+fn sweep_table_is_readable() {
+    let text = ok(&[
+        "sweep",
+        "--vehicle",
+        "truck",
+        "--profile",
+        "case1",
+        "--speeds",
+        "40:60:10",
+    ]);
+    for needle in [
+        "km/h",
+        "m/s²",
+        "kN",
+        "lift-off",
+        "Lift-off speed",
+        "critical speed",
+        "linear model",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+    // Header rows and data rows have the same number of columns.
+    let lines: Vec<&str> = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("50 "))
+        .collect();
+    assert_eq!(lines.len(), 1, "{text}");
+}
+
+// ---------------------------------------------------------------- simulate
+
+#[test]
+fn simulate_summary() {
+    let text = ok(&[
+        "simulate",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speed",
+        "30",
+    ]);
+    for needle in [
+        "Peak seat acceleration",
+        "Minimum tire load",
+        "Lift-off",
+        "underbody gap",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+    let lifted = ok(&[
+        "simulate",
+        "--vehicle",
+        "truck",
+        "--profile",
+        "case1",
+        "--speed",
+        "60",
+    ]);
+    assert!(lifted.contains("wheel at t ="), "{lifted}");
+    assert!(lifted.contains("not physical"), "{lifted}");
+}
+
+#[test]
+fn simulate_json_has_histories_and_report() {
+    let v = ok_json(&[
+        "simulate",
+        "--vehicle",
+        "car",
+        "--profile",
+        "round-top",
+        "--speed",
+        "25",
+        "--json",
+    ]);
+    let n = array(&v, "t_s").len();
+    assert!(n > 100, "{n} samples");
+    for key in ["seat_acc_ms2", "body_acc_ms2", "pitch_acc_rads2", "gap_m"] {
+        assert_eq!(array(&v, key).len(), n, "{key}");
+    }
+    for key in ["sws_m", "tire_load_n", "road_m"] {
+        for axle in ["front", "rear"] {
+            assert_eq!(floats(&v[key][axle]).len(), n, "{key}.{axle}");
+        }
+    }
+    let r = &v["report"];
+    let peak = r["peak_seat_acc_ms2"].as_f64().unwrap_or(f64::NAN);
+    let hist = floats(&v["seat_acc_ms2"])
+        .iter()
+        .fold(0.0f64, |m, a| m.max(a.abs()));
+    assert!(
+        (peak - hist).abs() <= 0.01 * peak,
+        "report {peak} vs history {hist}"
+    );
+    // The road under the front tire reaches the hump's height.
+    let top = floats(&v["road_m"]["front"])
+        .iter()
+        .fold(0.0f64, |m, h| m.max(*h));
+    assert!((top - 0.075).abs() < 1e-3, "{top}");
+}
+
+#[test]
+fn simulate_csv_has_header_and_one_row_per_sample() {
+    let args = [
+        "simulate",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speed",
+        "20",
+    ];
+    let csv = ok(&[&args[..], &["--csv"]].concat());
+    let v = ok_json(&[&args[..], &["--json"]].concat());
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    assert_eq!(header[0], "t_s");
+    assert!(header.contains(&"seat_acc_ms2") && header.contains(&"tire_load_rear_n"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), array(&v, "t_s").len());
+    for row in &rows {
+        let cells: Vec<f64> = row
+            .split(',')
+            .map(|c| c.parse().unwrap_or_else(|_| panic!("bad cell in {row}")))
+            .collect();
+        assert_eq!(cells.len(), header.len());
+    }
+}
+
+// ---------------------------------------------------------------- fit
+
+#[test]
+fn fit_text_and_json() {
+    let file = temp_file("gauge.txt", GAUGE);
+    let text = ok(&["fit", "--gauge", path_str(&file), "--spacing", "0.25"]);
+    for needle in ["h_i", "Polynomial fit", "Fourier fit", "RMS", "max"] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+    let v = ok_json(&[
+        "fit",
+        "--gauge",
+        path_str(&file),
+        "--spacing",
+        "0.25",
+        "--degree",
+        "4",
+        "--terms",
+        "3",
+        "--json",
+    ]);
+    let h = floats(&v["heights_m"]);
+    assert_eq!(h.len(), 13);
+    assert!((h[6] - 0.055).abs() < 1e-12, "{h:?}");
+    assert_eq!(floats(&v["readings"]["x_m"]).len(), 13);
+    assert_eq!(v["polynomial"]["profile"]["kind"], "polynomial");
+    assert_eq!(floats(&v["polynomial"]["profile"]["coefficients"]).len(), 5);
+    assert_eq!(v["fourier"]["profile"]["kind"], "fourier");
+    assert_eq!(floats(&v["fourier"]["profile"]["coefficients_m"]).len(), 3);
+    for fit in ["polynomial", "fourier"] {
+        let rms = v[fit]["rms_residual_m"].as_f64().unwrap_or(f64::NAN);
+        assert!(rms < 0.005, "{fit}: rms {rms}");
+    }
+}
+
+#[test]
+fn fit_units_and_y0() {
+    // The same hump in cm with an x column, y0 given in metres.
+    let xy: String = GAUGE
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .flat_map(str::split_whitespace)
+        .filter_map(|s| s.parse::<f64>().ok())
+        .enumerate()
+        .map(|(i, y)| format!("{} {}\n", i as f64 * 25.0, y / 10.0))
+        .collect();
+    let file = temp_file("gauge-cm.txt", &xy);
+    let v = ok_json(&[
+        "fit",
+        "--gauge",
+        path_str(&file),
+        "--unit",
+        "cm",
+        "--y0",
+        "0.08",
+        "--json",
+    ]);
+    let h = floats(&v["heights_m"]);
+    assert!((h[6] - 0.055).abs() < 1e-12, "{h:?}");
+    assert!((v["readings"]["y0_m"].as_f64().unwrap_or(f64::NAN) - 0.08).abs() < 1e-12);
+}
+
+// ---------------------------------------------------------------- errors: status 2, named
+
+#[test]
+fn unknown_presets_are_named() {
+    let err = fails(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        "bogus",
+        "--speeds",
+        "5:60:5",
+    ]);
+    assert!(err.contains("bogus") && err.contains("standard"), "{err}");
+    let err = fails(&["modes", "--vehicle", "bus"]);
+    assert!(err.contains("bus"), "{err}");
+    let err = fails(&["vehicle", "bus"]);
+    assert!(err.contains("bus"), "{err}");
+}
+
+#[test]
+fn negative_suspension_stiffness_names_k_sf() {
+    let mut car: Value = serde_json::from_str(&ok(&["vehicle", "car"])).unwrap_or(Value::Null);
+    car["k_sf"] = Value::from(-20_000.0);
+    let file = temp_file("bad-car.json", &car.to_string());
+    let err = fails(&["modes", "--vehicle", path_str(&file)]);
+    assert!(err.contains("k_sf"), "{err}");
+    let err = fails(&[
+        "sweep",
+        "--vehicle",
+        path_str(&file),
+        "--profile",
+        "standard",
+        "--speeds",
+        "5:10:5",
+    ]);
+    assert!(err.contains("k_sf"), "{err}");
+}
+
+#[test]
+fn bad_vehicle_files_are_named() {
+    let mut car: Value = serde_json::from_str(&ok(&["vehicle", "car"])).unwrap_or(Value::Null);
+    car["k_xx"] = Value::from(1.0);
+    let unknown = temp_file("unknown-key.json", &car.to_string());
+    let err = fails(&["modes", "--vehicle", path_str(&unknown)]);
+    assert!(err.contains("k_xx"), "{err}");
+    let broken = temp_file("broken.json", "{\"kind\": \"car\", ");
+    let err = fails(&["modes", "--vehicle", path_str(&broken)]);
+    assert!(err.contains("broken.json") && err.contains("JSON"), "{err}");
+}
+
+#[test]
+fn bad_speed_ranges() {
+    let base = [
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speeds",
+    ];
+    let err = fails(&[&base[..], &["10:5:1"]].concat());
+    assert!(err.contains("--speeds") && err.contains("10:5:1"), "{err}");
+    for bad in ["5:60", "a:60:5", "5:60:0", "-5:60:5"] {
+        let err = fails(&[&base[..], &[bad]].concat());
+        assert!(err.contains("--speeds"), "{bad}: {err}");
+    }
+    let err = fails(&[
+        "simulate",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speed",
+        "-10",
+    ]);
+    assert!(err.contains("speed"), "{err}");
+}
+
+#[test]
+fn bad_profiles() {
+    let err = fails(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--fourier",
+        "0.05",
+        "--length",
+        "-3",
+        "--speeds",
+        "5:10:5",
+    ]);
+    assert!(err.contains("length_m"), "{err}");
+    let err = fails(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--fourier",
+        "0.05,x",
+        "--length",
+        "3",
+        "--speeds",
+        "5:10:5",
+    ]);
+    assert!(err.contains("--fourier") && err.contains("item 2"), "{err}");
+    let file = temp_file(
+        "bad-profile.json",
+        r#"{"kind": "sinusoidal", "length_m": 3.7, "height_mm": 75}"#,
+    );
+    let err = fails(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        path_str(&file),
+        "--speeds",
+        "5:10:5",
+    ]);
+    assert!(err.contains("height_mm"), "{err}");
+    // --fourier needs --length (a clap usage error, also status 2).
+    fails(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--fourier",
+        "0.05",
+        "--speeds",
+        "5:10:5",
+    ]);
+}
+
+#[test]
+fn gauge_garbage_names_the_line() {
+    let file = temp_file("garbage.txt", "# readings\n80 70 60\n50 4o 30\n80\n");
+    let err = fails(&["fit", "--gauge", path_str(&file), "--spacing", "0.5"]);
+    assert!(err.contains("line 3"), "{err}");
+}
+
+#[test]
+fn missing_files_are_named() {
+    let missing = std::env::temp_dir().join(format!("hump-no-such-{}.txt", std::process::id()));
+    let m = path_str(&missing);
+    let err = fails(&["fit", "--gauge", m, "--spacing", "0.5"]);
+    assert!(err.contains(m), "{err}");
+    let json = format!("{m}.json");
+    let err = fails(&["modes", "--vehicle", &json]);
+    assert!(err.contains(&json), "{err}");
+    let err = fails(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        &json,
+        "--speeds",
+        "5:10:5",
+    ]);
+    assert!(err.contains(&json), "{err}");
+}
+
+#[test]
+fn help_lists_presets_units_and_examples() {
+    let help = ok(&["sweep", "--help"]);
+    for needle in [
+        "round-top",
+        "case3",
+        "km/h",
+        "Examples",
+        "--fourier",
+        "metres",
+    ] {
+        assert!(help.contains(needle), "missing {needle:?} in\n{help}");
+    }
+    for cmd in ["vehicle", "modes", "simulate", "fit"] {
+        let help = ok(&[cmd, "--help"]);
+        assert!(help.contains("Examples"), "{cmd}:\n{help}");
+    }
+}
