@@ -10,7 +10,7 @@ use hump::profile::Profile;
 use serde_json::json;
 
 use super::table::Table;
-use super::{input, CliResult, Context};
+use super::{input, CliError, CliResult, Context};
 
 pub const FIT_HELP: &str = "Gauge file format: one reading per line or several per line, \
 separated by commas, spaces, tabs or semicolons (on a line with `;` or a tab, a comma is a \
@@ -60,7 +60,11 @@ pub fn run(args: &FitArgs) -> CliResult<String> {
         hump::error::finite("y0", y0).context("--y0")?;
     }
     let y0_in_unit = args.y0.map(|y| y / unit.factor());
-    let readings = gauge::parse(&text, unit, y0_in_unit, args.spacing).context(&what)?;
+    let readings = gauge::parse(&text, unit, y0_in_unit, args.spacing).map_err(|e| match e {
+        // Line 0 means "not tied to a line": leave the line out of the message.
+        hump::Error::Gauge { line: 0, reason } => CliError::new(format!("{what}: {reason}")),
+        e => CliError::new(format!("{what}: {e}")),
+    })?;
     let heights = readings.heights();
     let n = heights.len();
     let mut notes = Vec::new();
