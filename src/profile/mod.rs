@@ -13,6 +13,7 @@ use std::f64::consts::PI;
 
 use spline::Spline;
 
+pub mod envelope;
 pub mod fit;
 pub mod gauge;
 mod presets;
