@@ -461,6 +461,17 @@ fn figures(unweighted: &[f64], aw: &[f64], opts: &ComfortOptions) -> ComfortRepo
     }
 }
 
+/// Figures of an already weighted, uniformly sampled acceleration `a_w` (m/s², at
+/// `opts.rate_hz`; `opts.weighting` is only recorded and `opts.tail_s` is not applied). The
+/// unweighted RMS is reported as that of `a_w`.
+pub fn report_of_weighted(a_w: &[f64], opts: &ComfortOptions) -> Result<ComfortReport> {
+    opts.validate()?;
+    if let Some(bad) = a_w.iter().find(|v| !v.is_finite()) {
+        return Err(Error::invalid("a_w", *bad, "samples must be finite"));
+    }
+    Ok(figures(a_w, a_w, opts))
+}
+
 /// ISO 2631-1 figures of an acceleration history (t_i s, a_i m/s², t increasing, any steps):
 /// resampled at `opts.rate_hz`, a tail of zeros appended, weighted, then a_w, crest factor,
 /// MTVV and VDV. Times are reported from t_0.
