@@ -319,14 +319,14 @@ impl Engine<'_> {
     }
 
     /// Advances over one grid step [ta, tb] (length h, inputs ua → ub), locating switches.
-    /// Calls `record(t, x, mask)` at every switch strictly inside the step and at tb.
+    /// Records at every switch strictly inside the step and at tb.
     fn step(
         &mut self,
         ta: f64,
         tb: f64,
         ua: &DVector<f64>,
         ub: &DVector<f64>,
-        record: &mut dyn FnMut(f64, &DVector<f64>, usize, &Engine),
+        rec: &mut Recorder,
     ) -> Result<()> {
         let h = tb - ta;
         let slope = (ub - ua) / h;
@@ -356,7 +356,7 @@ impl Engine<'_> {
             }
             let Some(mut hi) = hi else {
                 self.x = x_end;
-                record(tb, &self.x, self.mask, self);
+                rec.record(tb, &self.x, self.mask, self);
                 return Ok(());
             };
             // Bisection on the exact partial-step propagator: no switch at lo, a switch at hi.
@@ -410,11 +410,11 @@ impl Engine<'_> {
                 if tb - t > 0.0 {
                     self.x = x_end;
                 }
-                record(tb, &self.x, self.mask, self);
+                rec.record(tb, &self.x, self.mask, self);
                 return Ok(());
             }
             if t - ta > 1e-3 * h {
-                record(t, &self.x, self.mask, self);
+                rec.record(t, &self.x, self.mask, self);
             }
         }
     }
@@ -524,9 +524,7 @@ pub fn simulate_unilateral_with(
             // Inputs just inside the step, as the linear engine takes them.
             let ua = DVector::from_row_slice(&road(ta + 1e-12 * h));
             let ubv = DVector::from_row_slice(&road(tb - 1e-12 * h));
-            eng.step(ta, tb, &ua, &ubv, &mut |t, x, mask, e| {
-                rec.record(t, x, mask, e)
-            })?;
+            eng.step(ta, tb, &ua, &ubv, rec)?;
         }
         Ok::<(), Error>(())
     };
