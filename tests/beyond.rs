@@ -49,6 +49,27 @@ fn wk_analog_magnitude_matches_iso_check_values() {
 }
 
 #[test]
+fn digital_response_follows_analog_from_half_to_80_hz() {
+    // z-domain magnitude of the cascaded biquads against the analog |W|, 0.5-80 Hz on a
+    // 2 % log grid, at three rates: the default 4 kHz must be within 0.1 %.
+    for w in [Weighting::Wk, Weighting::Wd] {
+        for rate in [1000.0, 2000.0, 4000.0] {
+            let d = DigitalWeighting::new(w, rate).unwrap();
+            let mut f = 0.5f64;
+            let mut worst: f64 = 0.0;
+            while f <= 80.0 {
+                worst = worst.max((d.magnitude(f) / w.magnitude(f) - 1.0).abs());
+                f *= 1.02;
+            }
+            println!("{w:?} at {rate} Hz: worst |H_d/H_a - 1| over 0.5-80 Hz = {worst:.2e}");
+            if rate == 4000.0 {
+                assert!(worst < 1e-3);
+            }
+        }
+    }
+}
+
+#[test]
 fn filtered_sines_have_rms_of_analog_gain() {
     // Long sinusoids through the digital filter (4 kHz): the steady RMS equals
     // |W(f)| A / √2. The first 10 s (a 0.4 Hz high-pass settles in a few seconds) are dropped
@@ -670,7 +691,7 @@ fn enveloping_converges_to_point_contact() {
                 "{label} {}: max |z_eff − h| for size 40/20/10/5 mm = {:?} mm, observed order {:?}",
                 if disc { "disc" } else { "moving average" },
                 errs.iter()
-                    .map(|e| (e * 1e6).round() / 1e3)
+                    .map(|e| format!("{:.4}", e * 1e3))
                     .collect::<Vec<_>>(),
                 rates
                     .iter()
