@@ -433,6 +433,14 @@ fn unilateral_equals_linear_below_liftoff() {
         println!("{name} {kmh} km/h: linear {a:.12} unilateral {b:.12} m/s²");
         assert!((a - b).abs() <= 1e-9 * a);
         assert_eq!(lin.t.len(), uni.crossing.t.len());
+        // Not only the peak: every sample of every probe.
+        for (p_lin, p_uni) in lin.probes.iter().zip(&uni.crossing.probes) {
+            let scale = peak(p_lin).max(1e-30);
+            assert!(p_lin
+                .iter()
+                .zip(p_uni)
+                .all(|(x, y)| (x - y).abs() <= 1e-9 * scale));
+        }
     }
 }
 
