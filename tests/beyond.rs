@@ -218,6 +218,8 @@ struct Rk {
 
 struct RkRun {
     flights: [Vec<(f64, f64)>; 2],
+    /// Peak load within 0.1 s after each touchdown (or until the next lift-off).
+    landing: [Vec<f64>; 2],
     peak_seat: f64,
     peak_load: [f64; 2],
 }
@@ -349,9 +351,11 @@ impl Rk {
         let mut start = [0.0; 2];
         let mut out = RkRun {
             flights: [vec![], vec![]],
+            landing: [vec![], vec![]],
             peak_seat: 0.0,
             peak_load: [0.0; 2],
         };
+        let mut landed = [f64::NEG_INFINITY; 2];
         let mut t = 0.0;
         for c in cuts {
             let steps = ((c - t) / h).ceil().max(1.0) as usize;
@@ -385,6 +389,8 @@ impl Rk {
                                 start[i] = tc;
                             } else {
                                 out.flights[i].push((start[i], tc));
+                                out.landing[i].push(0.0);
+                                landed[i] = tc;
                             }
                             on[i] = !on[i];
                         }
@@ -399,6 +405,11 @@ impl Rk {
                 for i in 0..2 {
                     if on[i] {
                         out.peak_load[i] = out.peak_load[i].max(l[i]);
+                        if te - landed[i] <= 0.1 {
+                            if let Some(last) = out.landing[i].last_mut() {
+                                *last = last.max(l[i]);
+                            }
+                        }
                     }
                 }
             }
@@ -491,6 +502,16 @@ fn compare_with_rk(model: &VehicleModel, name: &str, kmh: f64) -> UnilateralCros
                 .collect::<Vec<_>>()
         );
         assert!((our_peak / rk.peak_load[i] - 1.0).abs() < 2e-3);
+        // Landing impact loads: the engine samples every 2 ms off the hump and refines the
+        // peak by a parabola; the reference samples every 2 µs.
+        for (f, want) in uni.tires[i].flights.iter().zip(&rk.landing[i]) {
+            let got = f.landing_load_n.unwrap();
+            println!("   landing load {got:.1} N (RK4 {want:.1})");
+            assert!(
+                (got / want - 1.0).abs() < 5e-3,
+                "landing load {got} vs {want}"
+            );
+        }
     }
     let ps = peak(uni.crossing.probe(probe::SEAT_ACC));
     println!("   peak seat {ps:.5} m/s² (RK4 {:.5})", rk.peak_seat);
