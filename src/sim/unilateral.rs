@@ -404,11 +404,10 @@ impl Engine<'_> {
             u0 = ue;
             if tb - t <= 1e-3 * h {
                 // The switch is at the step's end: finish the sliver without an extra sample.
-                let x_end = self.configs[new_mask]
-                    .discretise(tb - t)
-                    .apply(&self.x, &u0, ub);
-                if tb - t > 0.0 {
-                    self.x = x_end;
+                if tb > t {
+                    self.x = self.configs[new_mask]
+                        .discretise(tb - t)
+                        .apply(&self.x, &u0, ub);
                 }
                 rec.record(tb, &self.x, self.mask, self);
                 return Ok(());
