@@ -32,14 +32,14 @@ use serde::{Deserialize, Serialize};
 use super::{Profile, ProfileSampler};
 use crate::error::{Error, Result};
 
-/// Default contact length of a car tire, m ([E] REFERENCE_DATA.md 5: 0.10–0.15 m).
+/// Default contact length of a car tire, m (\[E\] REFERENCE_DATA.md 5: 0.10–0.15 m).
 pub const CAR_CONTACT_LENGTH_M: f64 = 0.12;
-/// Default contact length of a truck tire, m ([E] REFERENCE_DATA.md 5: 0.20–0.30 m).
+/// Default contact length of a truck tire, m (\[E\] REFERENCE_DATA.md 5: 0.20–0.30 m).
 pub const TRUCK_CONTACT_LENGTH_M: f64 = 0.22;
-/// Default rigid-disc radius of a car tire, m ([E] a 195/65 R15 tire is about 0.32 m
+/// Default rigid-disc radius of a car tire, m (\[E\] a 195/65 R15 tire is about 0.32 m
 /// unloaded; 0.30 m loaded).
 pub const CAR_RADIUS_M: f64 = 0.30;
-/// Default rigid-disc radius of a truck tire, m ([E] a 295/80 R22.5 tire is about 0.53 m
+/// Default rigid-disc radius of a truck tire, m (\[E\] a 295/80 R22.5 tire is about 0.53 m
 /// unloaded; 0.50 m loaded).
 pub const TRUCK_RADIUS_M: f64 = 0.50;
 
@@ -52,12 +52,12 @@ const MAX_POINTS: usize = 400_000;
 pub enum Enveloping {
     /// Moving average over the contact length.
     MovingAverage {
-        /// Contact length ℓ, m (> 0; car 0.12, truck 0.22 [E]).
+        /// Contact length ℓ, m (> 0; car 0.12, truck 0.22 \[E\]).
         length_m: f64,
     },
     /// Rigid disc rolling over the profile.
     RigidDisc {
-        /// Radius R, m (> 0; car 0.30, truck 0.50 [E]).
+        /// Radius R, m (> 0; car 0.30, truck 0.50 \[E\]).
         radius_m: f64,
     },
 }
