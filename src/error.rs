@@ -45,7 +45,7 @@ pub enum Error {
         message: String,
     },
     /// A line of pasted string-gauge readings could not be used.
-    #[error("gauge readings, line {line}: {reason}")]
+    #[error("gauge readings{}: {reason}", if *line == 0 { String::new() } else { format!(", line {line}") })]
     Gauge {
         /// 1-based line number in the pasted text (0 when the problem is not tied to a line).
         line: usize,

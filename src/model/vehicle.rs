@@ -30,7 +30,7 @@ pub struct ParamInfo {
     pub description: &'static str,
     /// Preset value.
     pub default: f64,
-    /// Source standing: [V] published, [V-code] in public code, [E] estimate (with its basis).
+    /// Source standing: `[V]` published, `[V-code]` in public code, `[E]` estimate (with its basis).
     pub standing: &'static str,
     /// Allowed range.
     pub range: Range,
@@ -77,7 +77,7 @@ macro_rules! vehicle {
         #[derive(Clone, Debug, PartialEq, Serialize)]
         pub struct $name {
             $(
-                #[doc = concat!($desc, ", ", $unit, " (preset ", stringify!($default), "; ", $standing, ")")]
+                #[doc = concat!($desc, ", ", $unit, " (preset ", stringify!($default), "; `", $standing, "`)")]
                 pub $field: f64,
             )+
         }

@@ -367,7 +367,8 @@ impl Underbody {
         let l = profile.length();
         let n = 256;
         let xs: Vec<f64> = (0..=n).map(|i| l * i as f64 / n as f64).collect();
-        let hs = xs.iter().map(|&x| profile.height(x)).collect();
+        let sampler = profile.sampler();
+        let hs = xs.iter().map(|&x| sampler.height(x)).collect();
         Underbody {
             h_gc,
             b1,
@@ -433,6 +434,7 @@ pub fn simulate_state_space(
         ));
     }
     let l = profile.length();
+    let sampler = profile.sampler();
     let tau = ss.wheelbase / v;
     let t_hump = l / v;
     let fine = (t_hump / opts.steps_per_hump as f64).min(opts.max_step_s);
@@ -469,8 +471,8 @@ pub fn simulate_state_space(
         let xf = v * t;
         let xr = v * (t - tau);
         (
-            [profile.height(xf), profile.height(xr)],
-            [v * profile.slope(xf), v * profile.slope(xr)],
+            [sampler.height(xf), sampler.height(xr)],
+            [v * sampler.slope(xf), v * sampler.slope(xr)],
         )
     };
     let mut x = DVector::zeros(2 * n);
