@@ -388,26 +388,54 @@ impl Modal {
         let ub = if want == Want::All { Some(Underbody::new(&self.ss, profile)) } else { None };
         let zi = probes.iter().position(|&p| p == probe::CHASSIS_Z);
         let ti = probes.iter().position(|&p| p == probe::CHASSIS_THETA);
-        let mu: Vec<C64> = self.upper.iter().map(|&(k, _)| (self.lambda[k] * dt).exp()).collect();
-        let rho: Vec<C64> = om.iter().map(|&o| C64::from_polar(1.0, o * dt)).collect();
+        // Phasors: per probe, the modes (weight and free state folded in) then the harmonics
+        // (coefficient folded in); y = offset + Σ Re(phasor), and every phasor turns by its
+        // multiplier each step. Real and imaginary parts apart, so the loops vectorise.
+        let nph = nu + nr;
+        let mut mul_re = vec![0.0; nph];
+        let mut mul_im = vec![0.0; nph];
+        for (u, &(k, _)) in self.upper.iter().enumerate() {
+            let m = (self.lambda[k] * dt).exp();
+            mul_re[u] = m.re;
+            mul_im[u] = m.im;
+        }
+        for r in 0..nr {
+            let m = C64::from_polar(1.0, om[r] * dt);
+            mul_re[nu + r] = m.re;
+            mul_im[nu + r] = m.im;
+        }
+        let mut pre = vec![0.0; np * nph];
+        let mut pim = vec![0.0; np * nph];
         let mut ex = Extremes::new();
         // Per probe: the last two samples, and candidates (segment, t, value) for refinement.
         let mut last = vec![(f64::NAN, f64::NAN); np];
         let mut cands: Vec<(usize, usize, f64, bool, f64)> = Vec::new(); // (probe, segment, t, is_min, sampled value)
         let mut y = vec![0.0; np];
-        let mut ph_m = vec![c0; nu];
-        let mut ph_h = vec![c0; nr];
+        let load_pos: [Option<usize>; 2] = [
+            probes.iter().position(|&q| q == probe::LOAD_FRONT),
+            probes.iter().position(|&q| q == probe::LOAD_REAR),
+        ];
         let mut j = 0usize;
         for (si, seg) in segs.iter().enumerate() {
             for l in last.iter_mut() {
                 *l = (f64::NAN, f64::NAN);
             }
-            let set = |t: f64, ph_m: &mut [C64], ph_h: &mut [C64]| {
+            let set = |t: f64, pre: &mut [f64], pim: &mut [f64]| {
                 for (u, &(k, _)) in self.upper.iter().enumerate() {
-                    ph_m[u] = seg.eta[u] * (self.lambda[k] * (t - seg.ta)).exp();
+                    let z = seg.eta[u] * (self.lambda[k] * (t - seg.ta)).exp();
+                    for pi in 0..np {
+                        let c = wup[pi * nu + u] * z;
+                        pre[pi * nph + u] = c.re;
+                        pim[pi * nph + u] = c.im;
+                    }
                 }
                 for r in 0..nr {
-                    ph_h[r] = C64::from_polar(1.0, om[r] * t);
+                    let z = C64::from_polar(1.0, om[r] * t);
+                    for pi in 0..np {
+                        let c = if seg.forced { seg.coef[pi * nr + r] * z } else { c0 };
+                        pre[pi * nph + nu + r] = c.re;
+                        pim[pi * nph + nu + r] = c.im;
+                    }
                 }
             };
             while (j as f64) * dt <= seg.ta {
@@ -415,23 +443,12 @@ impl Modal {
             }
             let mut tj = seg.ta;
             let mut prev_t = [f64::NAN; 2];
-            set(tj, &mut ph_m, &mut ph_h);
+            set(tj, &mut pre, &mut pim);
             let mut count = 0usize;
             let mut first = true;
             loop {
-                // Evaluate every probe at tj from the phasors.
                 for pi in 0..np {
-                    let mut sum = offsets[pi];
-                    let w = &wup[pi * nu..(pi + 1) * nu];
-                    for u in 0..nu {
-                        sum += w[u].re * ph_m[u].re - w[u].im * ph_m[u].im;
-                    }
-                    if seg.forced {
-                        let c = &seg.coef[pi * nr..(pi + 1) * nr];
-                        for r in 0..nr {
-                            sum += c[r].re * ph_h[r].re - c[r].im * ph_h[r].im;
-                        }
-                    }
+                    let sum = offsets[pi] + pre[pi * nph..(pi + 1) * nph].iter().sum::<f64>();
                     y[pi] = sum;
                     let p = probes[pi];
                     let (y2, y1) = last[pi];
@@ -442,13 +459,11 @@ impl Modal {
                         ex.min[p] = sum;
                     }
                     // A local extreme at the previous sample becomes a candidate.
-                    if y1.is_finite() && y2.is_finite() {
-                        if y1.abs() >= y2.abs() && y1.abs() >= sum.abs() && y1.abs() >= 0.85 * ex.abs_max[p] {
-                            cands.push((pi, si, prev_t[1], false, y1));
-                        }
-                        if is_load(p) && y1 <= y2 && y1 <= sum && y1 <= ex.min[p] + 0.15 * (offsets[pi] - ex.min[p]).abs() + 1e-9 {
-                            cands.push((pi, si, prev_t[1], true, y1));
-                        }
+                    if y1.abs() >= y2.abs() && y1.abs() >= sum.abs() && y1.abs() >= 0.85 * ex.abs_max[p] {
+                        cands.push((pi, si, prev_t[1], false, y1));
+                    }
+                    if is_load(p) && y1 <= y2 && y1 <= sum && y1 <= ex.min[p] + 0.15 * (offsets[pi] - ex.min[p]).abs() + 1e-9 {
+                        cands.push((pi, si, prev_t[1], true, y1));
                     }
                     last[pi] = (y1, sum);
                 }
@@ -458,8 +473,8 @@ impl Modal {
                         ex.min_gap = (g, tj, xi);
                     }
                 }
-                for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR].into_iter().enumerate() {
-                    if let Some(li) = probes.iter().position(|&q| q == p) {
+                for w in 0..2 {
+                    if let Some(li) = load_pos[w] {
                         if ex.liftoff_s[w].is_none() && y[li] <= 0.0 {
                             ex.liftoff_s[w] = Some(tj);
                         }
@@ -474,14 +489,14 @@ impl Modal {
                 if first {
                     first = false;
                     tj = j as f64 * dt;
-                    set(tj, &mut ph_m, &mut ph_h);
+                    set(tj, &mut pre, &mut pim);
                 } else {
-                    for u in 0..nu {
-                        ph_m[u] *= mu[u];
-                    }
-                    if seg.forced {
-                        for r in 0..nr {
-                            ph_h[r] *= rho[r];
+                    for pi in 0..np {
+                        let (re, im) = (&mut pre[pi * nph..(pi + 1) * nph], &mut pim[pi * nph..(pi + 1) * nph]);
+                        for i in 0..nph {
+                            let (a, b) = (re[i], im[i]);
+                            re[i] = a * mul_re[i] - b * mul_im[i];
+                            im[i] = a * mul_im[i] + b * mul_re[i];
                         }
                     }
                     j += 1;
@@ -489,7 +504,7 @@ impl Modal {
                 }
                 if tj >= seg.tb {
                     tj = seg.tb;
-                    set(tj, &mut ph_m, &mut ph_h);
+                    set(tj, &mut pre, &mut pim);
                 }
                 count += 1;
                 // After the rear exit: stop once a bound on the free response proves that no
@@ -497,8 +512,9 @@ impl Modal {
                 if !seg.tb.is_finite() && count % 8 == 0 {
                     let done = (0..np).all(|pi| {
                         let p = probes[pi];
-                        let w = &wup[pi * nu..(pi + 1) * nu];
-                        let bound: f64 = (0..nu).map(|u| w[u].norm() * ph_m[u].norm()).sum();
+                        let bound: f64 = (0..nu)
+                            .map(|u| pre[pi * nph + u].hypot(pim[pi * nph + u]))
+                            .sum();
                         let off = offsets[pi];
                         let tiny = bound < 1e-12 * (1.0 + ex.abs_max[p]);
                         (off.abs() + bound <= ex.abs_max[p] || tiny) && (off - bound >= ex.min[p] || tiny)
@@ -543,20 +559,19 @@ impl Modal {
                 (y0, y1, y2)
             };
             let (lo, hi) = ((tc - dt).max(seg.ta), (tc + dt).min(seg.tb));
+            // Newton on y' = 0 from the sample, kept inside the sample's neighbourhood.
             let mut t = tc;
             let mut best = ys;
-            for _ in 0..8 {
-                let (_, d1, d2) = exact(t);
+            for _ in 0..6 {
+                let (y0, d1, d2) = exact(t);
+                if (is_min && y0 < best) || (!is_min && y0.abs() > best.abs()) {
+                    best = y0;
+                }
                 if d2 == 0.0 {
                     break;
                 }
                 let tn = (t - d1 / d2).clamp(lo, hi);
-                let (yn, _, _) = exact(tn);
-                let better = if is_min { yn < best } else { yn.abs() > best.abs() };
-                if better {
-                    best = yn;
-                }
-                if (tn - t).abs() < 1e-9 {
+                if (tn - t).abs() < 1e-7 * dt {
                     break;
                 }
                 t = tn;

@@ -365,7 +365,7 @@ impl Underbody {
     pub(crate) fn new(ss: &StateSpace, profile: &Profile) -> Underbody {
         let (h_gc, b1, b2) = ss.underbody;
         let l = profile.length();
-        let n = 256;
+        let n = 128;
         let xs: Vec<f64> = (0..=n).map(|i| l * i as f64 / n as f64).collect();
         let sampler = profile.sampler();
         let hs = xs.iter().map(|&x| sampler.height(x)).collect();
@@ -387,17 +387,20 @@ impl Underbody {
         if rear < best.0 {
             best = (rear, -self.b2);
         }
-        // Road x = front_x − (b1 − ξ), ξ ∈ [−b2, b1]  ⇔  x ∈ [front_x − b1 − b2, front_x].
+        // Road x = front_x − (b1 − ξ), ξ ∈ [−b2, b1]  ⇔  x ∈ [front_x − b1 − b2, front_x]:
+        // scan only the grid points of the hump under the underbody.
         let lo = front_x - self.b1 - self.b2;
-        if front_x < 0.0 || self.xs.last().is_none_or(|&l| lo > l) {
+        let n = self.xs.len() - 1;
+        let l = self.xs[n];
+        if front_x < 0.0 || lo > l || n == 0 {
             return best;
         }
-        for (x, h) in self.xs.iter().zip(&self.hs) {
-            if *x < lo || *x > front_x {
-                continue;
-            }
-            let xi = x - front_x + self.b1;
-            let g = line(xi) - h;
+        let dx = l / n as f64;
+        let i0 = ((lo / dx).ceil().max(0.0) as usize).min(n);
+        let i1 = ((front_x / dx).floor().max(0.0) as usize).min(n);
+        for i in i0..=i1 {
+            let xi = self.xs[i] - front_x + self.b1;
+            let g = line(xi) - self.hs[i];
             if g < best.0 {
                 best = (g, xi);
             }
