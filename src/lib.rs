@@ -11,10 +11,13 @@
 //! - [`profile`]: hump shapes, gauge readings and fits.
 //! - [`sim`]: time integration (exact discretisation and a closed-form path for harmonic humps).
 //! - [`metrics`]: peaks, lift-off, clearance, speed sweeps.
+//! - [`chart`]: plotters drawings of profiles, sweeps, time histories and the side view,
+//!   generic over the drawing backend.
 //! - `web` (wasm32 only): the browser page.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod chart;
 pub mod error;
 pub mod metrics;
 pub mod model;
@@ -22,7 +25,7 @@ pub mod profile;
 pub mod sim;
 
 #[cfg(target_arch = "wasm32")]
-mod web;
+pub mod web;
 
 pub use error::{Error, Result};
 

@@ -1,0 +1,1156 @@
+//! Charts of the designer, drawn with plotters against any [`DrawingBackend`] (no web types):
+//! the page draws them on canvases, the native tests into SVG strings.
+//!
+//! - [`XyChart`] + [`draw_xy`]: every line chart (profile, speed sweep, time histories). The
+//!   builders [`profile_chart`], [`sweep_chart`] and [`history_chart`] fill one in from core
+//!   types; [`draw_xy`] returns the [`PlotFrame`] so that the caller can map pointer positions
+//!   back to data (dragging the profile).
+//! - [`SideView`] + [`draw_side_view`]: one frame of the crossing animation, a pure function of
+//!   the vehicle's geometry, its displacements q at that instant and the road.
+//!
+//! Text uses the backend's fonts: the browser's on a canvas; plotters' built-in size estimate
+//! and SVG `<text>` natively (no font files: the `ttf` feature is off).
+
+use std::fmt;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::metrics::SpeedSweep;
+use crate::model::Vehicle;
+use crate::profile::Profile;
+use crate::sim::{probe, Crossing};
+use crate::G;
+
+/// Colour of the car in every chart.
+pub const CAR: RGBColor = RGBColor(0x1f, 0x5f, 0xbf);
+/// Colour of the truck in every chart.
+pub const TRUCK: RGBColor = RGBColor(0xd9, 0x6a, 0x00);
+/// Colour of the design under edit.
+pub const DESIGN: RGBColor = RGBColor(0x20, 0x20, 0x20);
+/// Colour of references (the standard hump, pinned designs, the desired step).
+pub const REFERENCE: RGBColor = RGBColor(0x88, 0x88, 0x88);
+/// Colour of warnings (dips, contact, lift-off).
+pub const ALARM: RGBColor = RGBColor(0xcc, 0x10, 0x10);
+/// Colour of measured points and fits.
+pub const MEASURED: RGBColor = RGBColor(0x2a, 0x8a, 0x3a);
+
+/// Font family of all chart text.
+const FONT: &str = "sans-serif";
+
+/// A drawing failed in the backend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartError(pub String);
+
+impl fmt::Display for ChartError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "chart: {}", self.0)
+    }
+}
+
+impl std::error::Error for ChartError {}
+
+/// `c` mixed with white (`f` = 0: unchanged, 1: white).
+pub fn lighten(c: RGBColor, f: f64) -> RGBColor {
+    let m = |v: u8| (f64::from(v) + (255.0 - f64::from(v)) * f).round() as u8;
+    RGBColor(m(c.0), m(c.1), m(c.2))
+}
+
+fn err<E: fmt::Debug>(e: E) -> ChartError {
+    ChartError(format!("{e:?}"))
+}
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stroke {
+    /// Solid line of this width (px).
+    Solid(u32),
+    /// Dashed line of this width (px).
+    Dashed(u32),
+    /// Dots of this radius (px), no line.
+    Points(u32),
+}
+
+/// One data series.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend text (empty: not in the legend).
+    pub label: String,
+    /// x values.
+    pub x: Vec<f64>,
+    /// y values (same length as `x`; non-finite values break the line).
+    pub y: Vec<f64>,
+    /// Colour.
+    pub color: RGBColor,
+    /// Line or points.
+    pub stroke: Stroke,
+}
+
+/// A labelled point mark (lift-off, dip, the speed shown in the animation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Marker {
+    /// Position in data coordinates.
+    pub x: f64,
+    /// Position in data coordinates.
+    pub y: f64,
+    /// Text drawn beside it.
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+}
+
+/// A line chart: series, markers, vertical lines, axes with labels and units.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct XyChart {
+    /// Caption on top.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Fixed x range (None: from the data).
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range (None: from the data, with 8 % headroom).
+    pub y_range: Option<(f64, f64)>,
+    /// The series, drawn in order.
+    pub series: Vec<Series>,
+    /// Labelled marks, drawn last.
+    pub markers: Vec<Marker>,
+    /// Vertical lines (x, colour, label).
+    pub vlines: Vec<(f64, RGBColor, String)>,
+}
+
+/// Where the plotting area of a drawn chart is, to map pointer positions back to data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlotFrame {
+    /// Pixel range of the plotting area, x (left, right).
+    pub px: (i32, i32),
+    /// Pixel range of the plotting area, y (top, bottom).
+    pub py: (i32, i32),
+    /// Data range shown, x.
+    pub x: (f64, f64),
+    /// Data range shown, y.
+    pub y: (f64, f64),
+}
+
+impl PlotFrame {
+    /// Data coordinates of a pixel of the drawing (may lie outside the ranges).
+    pub fn to_data(&self, px: f64, py: f64) -> (f64, f64) {
+        let fx = (px - self.px.0 as f64) / f64::from((self.px.1 - self.px.0).max(1));
+        let fy = (py - self.py.0 as f64) / f64::from((self.py.1 - self.py.0).max(1));
+        (
+            self.x.0 + fx * (self.x.1 - self.x.0),
+            self.y.1 - fy * (self.y.1 - self.y.0),
+        )
+    }
+}
+
+fn range_of<'a>(values: impl Iterator<Item = &'a f64>) -> Option<(f64, f64)> {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for &v in values {
+        if v.is_finite() {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if span <= 1e-12 {
+        let d = lo.abs().max(1.0) * 0.1;
+        (lo - d, hi + d)
+    } else {
+        (lo - frac * span, hi + frac * span)
+    }
+}
+
+/// Font size that stays readable on small canvases.
+fn font_px(width: u32) -> u32 {
+    if width < 500 {
+        12
+    } else {
+        15
+    }
+}
+
+/// Draws `chart` filling `area`.
+pub fn draw_xy<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &XyChart,
+) -> Result<PlotFrame, ChartError> {
+    area.fill(&WHITE).map_err(err)?;
+    let (w, _) = area.dim_in_pixel();
+    let fs = font_px(w);
+    let x_range = chart
+        .x_range
+        .or_else(|| range_of(chart.series.iter().flat_map(|s| s.x.iter())))
+        .map(|r| padded(r, 0.0))
+        .unwrap_or((0.0, 1.0));
+    let y_range = chart
+        .y_range
+        .or_else(|| {
+            range_of(
+                chart
+                    .series
+                    .iter()
+                    .flat_map(|s| s.y.iter())
+                    .chain(chart.markers.iter().map(|m| &m.y)),
+            )
+            .map(|r| padded(r, 0.08))
+        })
+        .unwrap_or((0.0, 1.0));
+    let mut ctx = ChartBuilder::on(area)
+        .caption(&chart.title, (FONT, fs + 2))
+        .margin(8)
+        .margin_right(16)
+        .x_label_area_size(fs * 3)
+        .y_label_area_size(fs * 4)
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+        .map_err(err)?;
+    ctx.configure_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
+        .label_style((FONT, fs))
+        .axis_desc_style((FONT, fs))
+        .light_line_style(RGBColor(0xee, 0xee, 0xee))
+        .bold_line_style(RGBColor(0xd4, 0xd4, 0xd4))
+        .x_labels(8)
+        .y_labels(6)
+        .draw()
+        .map_err(err)?;
+    let mut labelled = false;
+    for s in &chart.series {
+        let color = s.color;
+        // Split at non-finite values so that gaps stay gaps.
+        let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            if x.is_finite() && y.is_finite() {
+                if let Some(seg) = segments.last_mut() {
+                    seg.push((x, y));
+                }
+            } else if segments.last().is_some_and(|seg| !seg.is_empty()) {
+                segments.push(Vec::new());
+            }
+        }
+        for (k, seg) in segments.into_iter().enumerate() {
+            if seg.is_empty() {
+                continue;
+            }
+            let annotated = match s.stroke {
+                Stroke::Solid(wd) => ctx
+                    .draw_series(LineSeries::new(seg, color.stroke_width(wd)))
+                    .map_err(err)?,
+                Stroke::Dashed(wd) => ctx
+                    .draw_series(DashedLineSeries::new(seg, 8, 5, color.stroke_width(wd)))
+                    .map_err(err)?,
+                Stroke::Points(r) => ctx
+                    .draw_series(
+                        seg.into_iter()
+                            .map(|p| Circle::new(p, r, color.filled()).into_dyn()),
+                    )
+                    .map_err(err)?,
+            };
+            if k == 0 && !s.label.is_empty() {
+                labelled = true;
+                let stroke = s.stroke;
+                annotated
+                    .label(&s.label)
+                    .legend(move |(x, y)| match stroke {
+                        Stroke::Points(r) => {
+                            Circle::new((x + 9, y), r.max(3), color.filled()).into_dyn()
+                        }
+                        Stroke::Solid(wd) | Stroke::Dashed(wd) => PathElement::new(
+                            vec![(x, y), (x + 18, y)],
+                            color.stroke_width(wd.max(2)),
+                        )
+                        .into_dyn(),
+                    });
+            }
+        }
+    }
+    for (x, color, label) in &chart.vlines {
+        ctx.draw_series(DashedLineSeries::new(
+            vec![(*x, y_range.0), (*x, y_range.1)],
+            4,
+            4,
+            color.stroke_width(1),
+        ))
+        .map_err(err)?;
+        if !label.is_empty() {
+            ctx.draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (*x, y_range.1),
+                (FONT, fs - 1).into_font().color(color),
+            )))
+            .map_err(err)?;
+        }
+    }
+    for m in &chart.markers {
+        let color = m.color;
+        let label = m.label.clone();
+        ctx.draw_series(std::iter::once(
+            EmptyElement::at((m.x, m.y))
+                + Cross::new((0, 0), 7, color.stroke_width(3))
+                + Text::new(
+                    label,
+                    (8, -(fs as i32) - 2),
+                    (FONT, fs).into_font().color(&color),
+                ),
+        ))
+        .map_err(err)?;
+    }
+    if labelled {
+        ctx.configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(0xbb, 0xbb, 0xbb))
+            .label_font((FONT, fs - 1))
+            .draw()
+            .map_err(err)?;
+    }
+    let (px, py) = ctx.plotting_area().get_pixel_range();
+    area.present().map_err(err)?;
+    Ok(PlotFrame {
+        px: (px.start, px.end),
+        py: (py.start, py.end),
+        x: x_range,
+        y: y_range,
+    })
+}
+
+/// Samples a profile over [−margin, L + margin]: x in m, h in cm.
+pub fn sample_cm(profile: &Profile, points: usize, margin_m: f64) -> (Vec<f64>, Vec<f64>) {
+    let s = profile.sampler();
+    let l = s.length();
+    let n = points.max(2);
+    let (a, b) = (-margin_m, l + margin_m);
+    let x: Vec<f64> = (0..n)
+        .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+        .collect();
+    let h = x.iter().map(|&x| 100.0 * s.height(x)).collect();
+    (x, h)
+}
+
+/// What the profile chart shows beside the design.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ProfileOverlays {
+    /// Reference profiles (label, profile), drawn dashed grey.
+    pub references: Vec<(String, Profile)>,
+    /// Measured points h_i (x m, h m).
+    pub measured: Option<(Vec<f64>, Vec<f64>)>,
+    /// Fitted curves (label, profile, colour).
+    pub fits: Vec<(String, Profile, RGBColor)>,
+}
+
+/// The profile chart: the design to scale-aware axes (x in m, h in cm), overlays, a dip mark.
+pub fn profile_chart(design: &Profile, overlays: &ProfileOverlays) -> XyChart {
+    let l = design.length();
+    let mut series = Vec::new();
+    for (label, p) in &overlays.references {
+        let (x, y) = sample_cm(p, 300, 0.0);
+        series.push(Series {
+            label: label.clone(),
+            x,
+            y,
+            color: REFERENCE,
+            stroke: Stroke::Dashed(2),
+        });
+    }
+    for (label, p, color) in &overlays.fits {
+        let (x, y) = sample_cm(p, 300, 0.0);
+        series.push(Series {
+            label: label.clone(),
+            x,
+            y,
+            color: *color,
+            stroke: Stroke::Dashed(2),
+        });
+    }
+    let (x, y) = sample_cm(design, 400, 0.05 * l.max(1.0));
+    series.push(Series {
+        label: format!("design: {}", design.describe()),
+        x,
+        y,
+        color: DESIGN,
+        stroke: Stroke::Solid(3),
+    });
+    if let Some((xm, hm)) = &overlays.measured {
+        series.push(Series {
+            label: "measured h = y0 − y".into(),
+            x: xm.clone(),
+            y: hm.iter().map(|h| 100.0 * h).collect(),
+            color: MEASURED,
+            stroke: Stroke::Points(4),
+        });
+    }
+    let stats = design.stats();
+    let mut markers = Vec::new();
+    if let Some(at) = stats.dip_at_m {
+        markers.push(Marker {
+            x: at,
+            y: -100.0 * stats.max_dip_m,
+            label: format!("dip {:.1} cm below the road", 100.0 * stats.max_dip_m),
+            color: ALARM,
+        });
+    }
+    let x_max = overlays
+        .references
+        .iter()
+        .map(|(_, p)| p.length())
+        .chain(
+            overlays
+                .measured
+                .iter()
+                .filter_map(|(x, _)| x.last().copied()),
+        )
+        .fold(l, f64::max);
+    let y_hi = series
+        .iter()
+        .flat_map(|s| s.y.iter())
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(1.0f64, f64::max);
+    let y_lo = series
+        .iter()
+        .flat_map(|s| s.y.iter())
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::min);
+    XyChart {
+        title: "Hump profile".into(),
+        x_label: "distance along the road x (m)".into(),
+        y_label: "height h (cm)".into(),
+        x_range: Some((-0.05 * x_max.max(1.0), x_max * 1.05)),
+        y_range: Some((y_lo - 0.1 * (y_hi - y_lo) - 0.5, y_hi * 1.45 + 0.5)),
+        series,
+        markers,
+        vlines: Vec::new(),
+    }
+}
+
+/// Figures a sweep chart can show against speed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Figure {
+    /// Peak seat acceleration (g).
+    SeatAcc,
+    /// Peak body (truck: cab) pitch acceleration (rad/s²).
+    PitchAcc,
+    /// Suspension working space, the larger of front and rear (cm).
+    Sws,
+    /// Smallest total tire load, the smaller of front and rear (kN).
+    MinTireLoad,
+    /// Dynamic ground clearance (cm).
+    Clearance,
+}
+
+impl Figure {
+    /// Every figure, in menu order.
+    pub const ALL: [Figure; 5] = [
+        Figure::SeatAcc,
+        Figure::PitchAcc,
+        Figure::Sws,
+        Figure::MinTireLoad,
+        Figure::Clearance,
+    ];
+
+    /// Short key (menu values, CSV headers).
+    pub fn key(self) -> &'static str {
+        match self {
+            Figure::SeatAcc => "seat",
+            Figure::PitchAcc => "pitch",
+            Figure::Sws => "sws",
+            Figure::MinTireLoad => "tire",
+            Figure::Clearance => "clearance",
+        }
+    }
+
+    /// The figure of a key.
+    pub fn from_key(key: &str) -> Option<Figure> {
+        Figure::ALL.into_iter().find(|f| f.key() == key)
+    }
+
+    /// Axis label with unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            Figure::SeatAcc => "peak seat acceleration (g)",
+            Figure::PitchAcc => "peak pitch acceleration (rad/s²)",
+            Figure::Sws => "suspension working space (cm)",
+            Figure::MinTireLoad => "smallest tire load (kN)",
+            Figure::Clearance => "smallest underbody gap (cm)",
+        }
+    }
+
+    /// The figure's value for each speed of a sweep, in the axis unit.
+    pub fn values(self, sweep: &SpeedSweep) -> Vec<f64> {
+        sweep
+            .reports
+            .iter()
+            .map(|r| match self {
+                Figure::SeatAcc => r.peak_seat_acc_ms2 / G,
+                Figure::PitchAcc => r.peak_pitch_acc_rads2,
+                Figure::Sws => 100.0 * r.sws_m[0].max(r.sws_m[1]),
+                Figure::MinTireLoad => r.min_tire_load_n[0].min(r.min_tire_load_n[1]) / 1000.0,
+                Figure::Clearance => 100.0 * r.min_gap_m,
+            })
+            .collect()
+    }
+}
+
+/// One vehicle's sweep on the sweep chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepLine<'a> {
+    /// "car" or "truck" (legend).
+    pub name: &'a str,
+    /// Colour.
+    pub color: RGBColor,
+    /// The design's sweep.
+    pub sweep: &'a SpeedSweep,
+    /// Lift-off speed, km/h.
+    pub liftoff_kmh: Option<f64>,
+    /// Reference sweeps (label, sweep), drawn dashed.
+    pub references: Vec<(String, &'a SpeedSweep)>,
+}
+
+/// The desired step of the paper's objective: 0 up to the design speed, `above_g` beyond.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Desired {
+    /// Design speed, km/h.
+    pub design_kmh: f64,
+    /// Desired peak seat acceleration above it, g.
+    pub above_g: f64,
+}
+
+fn interp(x: &[f64], y: &[f64], at: f64) -> f64 {
+    match x.iter().position(|&v| v >= at) {
+        None => y.last().copied().unwrap_or(f64::NAN),
+        Some(0) => y.first().copied().unwrap_or(f64::NAN),
+        Some(i) => {
+            let t = (at - x[i - 1]) / (x[i] - x[i - 1]);
+            y[i - 1] + t * (y[i] - y[i - 1])
+        }
+    }
+}
+
+/// The sweep chart: one figure against speed for every vehicle, references, the desired step
+/// (seat acceleration only) and labelled lift-off marks.
+pub fn sweep_chart(figure: Figure, lines: &[SweepLine<'_>], desired: Option<Desired>) -> XyChart {
+    let mut series = Vec::new();
+    let mut markers = Vec::new();
+    let mut x_range: Option<(f64, f64)> = None;
+    for line in lines {
+        for (label, sweep) in &line.references {
+            series.push(Series {
+                label: format!("{}, {}", line.name, label),
+                x: sweep.speeds_kmh.clone(),
+                y: figure.values(sweep),
+                color: lighten(line.color, 0.45),
+                stroke: Stroke::Dashed(2),
+            });
+        }
+    }
+    for line in lines {
+        let x = line.sweep.speeds_kmh.clone();
+        let y = figure.values(line.sweep);
+        if let (Some(&a), Some(&b)) = (x.first(), x.last()) {
+            x_range = Some(x_range.map_or((a, b), |(lo, hi)| (lo.min(a), hi.max(b))));
+        }
+        if let Some(v) = line.liftoff_kmh {
+            markers.push(Marker {
+                x: v,
+                y: interp(&x, &y, v),
+                label: format!("{} lift-off {:.1} km/h", line.name, v),
+                color: line.color,
+            });
+        }
+        series.push(Series {
+            label: line.name.to_string(),
+            x,
+            y,
+            color: line.color,
+            stroke: Stroke::Solid(3),
+        });
+    }
+    if let (Some(d), Figure::SeatAcc, Some((lo, hi))) = (desired, figure, x_range) {
+        let v = d.design_kmh.clamp(lo, hi);
+        series.insert(
+            0,
+            Series {
+                label: format!(
+                    "desired: 0 up to {:.0} km/h, {:.2} g above",
+                    d.design_kmh, d.above_g
+                ),
+                x: vec![lo, v, v, hi],
+                y: vec![0.0, 0.0, d.above_g, d.above_g],
+                color: REFERENCE,
+                stroke: Stroke::Solid(2),
+            },
+        );
+    }
+    let (y_lo, y_hi) = range_of(series.iter().flat_map(|s| s.y.iter())).unwrap_or((0.0, 1.0));
+    let y_lo = if figure == Figure::SeatAcc || figure == Figure::PitchAcc || figure == Figure::Sws {
+        0.0
+    } else {
+        y_lo
+    };
+    let span = (y_hi - y_lo).max(1e-9);
+    XyChart {
+        title: format!(
+            "{} vs speed",
+            figure.label().split(" (").next().unwrap_or("")
+        ),
+        x_label: "speed (km/h)".into(),
+        y_label: figure.label().into(),
+        x_range,
+        // Headroom for the legend at the top left.
+        y_range: Some((y_lo - 0.04 * span, y_hi + 0.45 * span)),
+        series,
+        markers,
+        vlines: Vec::new(),
+    }
+}
+
+/// Time histories that can be shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum History {
+    /// Seat acceleration, g.
+    SeatAcc,
+    /// Total tire loads front and rear, kN.
+    TireLoads,
+    /// Smallest underbody gap, cm.
+    Gap,
+}
+
+/// A time-history chart of one crossing (one vehicle), with a cursor at `cursor_s`.
+pub fn history_chart(
+    what: History,
+    name: &str,
+    color: RGBColor,
+    crossing: &Crossing,
+    cursor_s: Option<f64>,
+) -> XyChart {
+    let t = crossing.t.clone();
+    let (title, y_label, series) = match what {
+        History::SeatAcc => (
+            format!("{name}: seat acceleration"),
+            "seat acceleration (g)",
+            vec![Series {
+                label: String::new(),
+                x: t.clone(),
+                y: crossing
+                    .probe(probe::SEAT_ACC)
+                    .iter()
+                    .map(|a| a / G)
+                    .collect(),
+                color,
+                stroke: Stroke::Solid(2),
+            }],
+        ),
+        History::TireLoads => (
+            format!("{name}: total tire loads"),
+            "tire load (kN)",
+            vec![
+                Series {
+                    label: "front".into(),
+                    x: t.clone(),
+                    y: crossing
+                        .probe(probe::LOAD_FRONT)
+                        .iter()
+                        .map(|n| n / 1000.0)
+                        .collect(),
+                    color,
+                    stroke: Stroke::Solid(2),
+                },
+                Series {
+                    label: "rear".into(),
+                    x: t.clone(),
+                    y: crossing
+                        .probe(probe::LOAD_REAR)
+                        .iter()
+                        .map(|n| n / 1000.0)
+                        .collect(),
+                    color: lighten(color, 0.5),
+                    stroke: Stroke::Dashed(2),
+                },
+                Series {
+                    label: "lift-off (0)".into(),
+                    x: vec![
+                        t.first().copied().unwrap_or(0.0),
+                        t.last().copied().unwrap_or(1.0),
+                    ],
+                    y: vec![0.0, 0.0],
+                    color: ALARM,
+                    stroke: Stroke::Solid(1),
+                },
+            ],
+        ),
+        History::Gap => (
+            format!("{name}: underbody gap"),
+            "smallest underbody gap (cm)",
+            vec![Series {
+                label: String::new(),
+                x: t.clone(),
+                y: crossing.gap.iter().map(|g| 100.0 * g).collect(),
+                color,
+                stroke: Stroke::Solid(2),
+            }],
+        ),
+    };
+    let (lo, hi) = range_of(series.iter().flat_map(|s| s.y.iter())).unwrap_or((0.0, 1.0));
+    let lo = if what == History::Gap {
+        lo.min(0.0)
+    } else {
+        lo
+    };
+    let span = (hi - lo).max(1e-9);
+    XyChart {
+        title,
+        x_label: "time since the front wheel reached the hump (s)".into(),
+        y_label: y_label.into(),
+        x_range: None,
+        y_range: Some((lo - 0.08 * span, hi + 0.3 * span)),
+        series,
+        markers: Vec::new(),
+        vlines: cursor_s
+            .map(|c| vec![(c, ALARM, String::new())])
+            .unwrap_or_default(),
+    }
+}
+
+/// The geometry the side view needs (metres), read from a vehicle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SideGeometry {
+    /// "car" or "truck".
+    pub name: String,
+    /// Chassis CG to front and rear axle.
+    pub b1: f64,
+    /// Chassis CG to rear axle.
+    pub b2: f64,
+    /// Static underbody clearance.
+    pub h_gc: f64,
+    /// Truck: cab CG offset ahead of the chassis CG, and mount offsets (c1, c2), seat offset
+    /// on the cab. None for the car.
+    pub cab: Option<(f64, f64, f64, f64)>,
+    /// Seat offset ahead of the body CG (car) .
+    pub seat: f64,
+    /// Index in q of: seat z, chassis z, chassis θ, front wheel z, rear wheel z, cab z, cab θ.
+    pub dof: [usize; 7],
+    /// Wheel radius drawn, m.
+    pub wheel_r: f64,
+    /// Colour.
+    pub color: RGBColor,
+}
+
+impl SideGeometry {
+    /// Geometry of a vehicle (DOF order of MODEL.md 2.2 and 2.3).
+    pub fn of(vehicle: &Vehicle) -> SideGeometry {
+        match vehicle {
+            Vehicle::Car(c) => SideGeometry {
+                name: "car".into(),
+                b1: c.b1,
+                b2: c.b2,
+                h_gc: c.h_gc,
+                cab: None,
+                seat: c.b3,
+                dof: [0, 1, 2, 3, 4, 1, 2],
+                wheel_r: 0.30,
+                color: CAR,
+            },
+            Vehicle::Truck(t) => SideGeometry {
+                name: "truck".into(),
+                b1: t.b1,
+                b2: t.b2,
+                h_gc: t.h_gc,
+                cab: Some((t.e, t.c1, t.c2, t.s)),
+                seat: t.s,
+                dof: [0, 3, 4, 5, 6, 1, 2],
+                wheel_r: 0.48,
+                color: TRUCK,
+            },
+        }
+    }
+}
+
+/// One frame of the side view.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SideView<'a> {
+    /// The vehicle.
+    pub geometry: &'a SideGeometry,
+    /// The road.
+    pub profile: &'a Profile,
+    /// Front wheel position, m from the hump's leading edge.
+    pub x_front: f64,
+    /// DOF displacements from equilibrium at this instant (m, rad).
+    pub q: &'a [f64],
+    /// Total tire loads front, rear (N) at this instant.
+    pub loads_n: [f64; 2],
+    /// Exaggeration of the displacements (1 = true).
+    pub exaggeration: f64,
+    /// Vertical scale of the drawing relative to the horizontal one.
+    pub vertical_scale: f64,
+    /// Shown x range, m (fixed over a crossing so that the vehicle moves).
+    pub x_range: (f64, f64),
+    /// Text on top (speed, time).
+    pub caption: String,
+}
+
+/// What a side-view frame found (for the page's read-out).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SideReadout {
+    /// Smallest underbody gap at this instant (true scale), m.
+    pub min_gap_m: f64,
+    /// The underbody touches the hump.
+    pub contact: bool,
+    /// A wheel has lifted off (front, rear).
+    pub lifted: [bool; 2],
+}
+
+/// Draws one side-view frame: road and hump, wheels, chassis with underbody line (red where it
+/// touches the hump), cab (truck), seat, gap read-out, lifted wheels marked.
+pub fn draw_side_view<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    view: &SideView<'_>,
+) -> Result<SideReadout, ChartError> {
+    area.fill(&WHITE).map_err(err)?;
+    let g = view.geometry;
+    let (w, h) = area.dim_in_pixel();
+    let fs = font_px(w);
+    let q = |i: usize| view.q.get(i).copied().unwrap_or(0.0);
+    let ex = view.exaggeration;
+    let sampler = view.profile.sampler();
+    let road = |x: f64| sampler.height(x);
+    let (x0, x1) = view.x_range;
+    // y range from the aspect ratio so that the vertical scale is exact.
+    let top = 60i32;
+    let px_per_m = f64::from(w) / (x1 - x0);
+    let y_span = f64::from(h.saturating_sub(top as u32).max(1)) / (px_per_m * view.vertical_scale);
+    let y0 = -0.12 * y_span;
+    let plot = area.margin(top as u32, 0, 0, 0);
+    let mut ctx = ChartBuilder::on(&plot)
+        .build_cartesian_2d(x0..x1, y0..(y0 + y_span))
+        .map_err(err)?;
+    area.draw(&Text::new(
+        view.caption.clone(),
+        (8, 6),
+        (FONT, fs + 1).into_font(),
+    ))
+    .map_err(err)?;
+    area.draw(&Text::new(
+        format!(
+            "{} · vertical scale ×{:.0}, motion ×{:.0}",
+            g.name, view.vertical_scale, ex
+        ),
+        (8, 8 + fs as i32 + 4),
+        (FONT, fs - 1)
+            .into_font()
+            .color(&RGBColor(0x55, 0x55, 0x55)),
+    ))
+    .map_err(err)?;
+    // Road.
+    let n = 400;
+    let road_pts: Vec<(f64, f64)> = (0..=n)
+        .map(|i| {
+            let x = x0 + (x1 - x0) * i as f64 / n as f64;
+            (x, road(x))
+        })
+        .collect();
+    let mut poly = road_pts.clone();
+    poly.push((x1, y0));
+    poly.push((x0, y0));
+    ctx.draw_series(std::iter::once(Polygon::new(
+        poly,
+        RGBColor(0xbb, 0xbb, 0xbb).filled(),
+    )))
+    .map_err(err)?;
+    ctx.draw_series(LineSeries::new(road_pts, BLACK.stroke_width(2)))
+        .map_err(err)?;
+    let (zb, th) = (q(g.dof[1]), q(g.dof[2]));
+    let xf = view.x_front;
+    let xr = xf - (g.b1 + g.b2);
+    // Chassis: body point ξ is at road x = xf − (b1 − ξ).
+    let under = |xi: f64, scale: f64| g.h_gc + scale * (zb + xi * th);
+    let body_h = if g.cab.is_some() { 0.30 } else { 0.25 };
+    let over = 0.35 * g.b1.max(g.b2).min(1.5);
+    let xi_front = g.b1 + over;
+    let xi_rear = -g.b2 - over;
+    let outline: Vec<(f64, f64)> = [
+        (xi_rear, 0.0),
+        (xi_front, 0.0),
+        (xi_front, body_h),
+        (xi_rear, body_h),
+    ]
+    .iter()
+    .map(|&(xi, dy)| (xf - (g.b1 - xi), under(xi, ex) + dy))
+    .collect();
+    ctx.draw_series(std::iter::once(Polygon::new(
+        outline.clone(),
+        g.color.mix(0.25).filled(),
+    )))
+    .map_err(err)?;
+    let mut closed = outline.clone();
+    closed.push(outline[0]);
+    ctx.draw_series(LineSeries::new(closed, g.color.stroke_width(2)))
+        .map_err(err)?;
+    // Underbody line between the axles, red where the true gap is ≤ 0.
+    let m = 60;
+    let mut min_gap = f64::INFINITY;
+    let mut pts = Vec::with_capacity(m + 1);
+    for i in 0..=m {
+        let xi = -g.b2 + (g.b1 + g.b2) * i as f64 / m as f64;
+        let x = xf - (g.b1 - xi);
+        let gap = under(xi, 1.0) - road(x);
+        min_gap = min_gap.min(gap);
+        pts.push((x, under(xi, ex), gap));
+    }
+    for pair in pts.windows(2) {
+        let touching = pair[0].2 <= 0.0 || pair[1].2 <= 0.0;
+        let style = if touching {
+            ALARM.stroke_width(5)
+        } else {
+            BLACK.stroke_width(3)
+        };
+        ctx.draw_series(std::iter::once(PathElement::new(
+            vec![(pair[0].0, pair[0].1), (pair[1].0, pair[1].1)],
+            style,
+        )))
+        .map_err(err)?;
+    }
+    // Cab (truck) and seat, at their own displacements from equilibrium (absolute, like z_b).
+    let (seat_xi, seat_static) = if let Some((e, c1, c2, s)) = g.cab {
+        let (zc, thc) = (q(g.dof[5]), q(g.dof[6]));
+        let cab_base = g.h_gc + body_h + 0.08;
+        let cab: Vec<(f64, f64)> = [
+            (-c2 - 0.3, 0.0),
+            (c1 + 0.4, 0.0),
+            (c1 + 0.4, 0.55),
+            (-c2 - 0.3, 0.55),
+        ]
+        .iter()
+        .map(|&(xc, dy)| (xf - (g.b1 - e - xc), cab_base + ex * (zc + xc * thc) + dy))
+        .collect();
+        ctx.draw_series(std::iter::once(Polygon::new(
+            cab,
+            g.color.mix(0.45).filled(),
+        )))
+        .map_err(err)?;
+        (e + s, cab_base + 0.2)
+    } else {
+        (g.seat, g.h_gc + body_h)
+    };
+    let seat_y = seat_static + ex * q(g.dof[0]);
+    let seat_x = xf - (g.b1 - seat_xi);
+    ctx.draw_series(std::iter::once(Rectangle::new(
+        [(seat_x - 0.2, seat_y + 0.03), (seat_x + 0.2, seat_y + 0.12)],
+        BLACK.filled(),
+    )))
+    .map_err(err)?;
+    // Wheels: circles in pixels (round on screen whatever the vertical scale).
+    let r_px = (g.wheel_r * px_per_m).round().max(3.0) as i32;
+    let mut lifted = [false; 2];
+    for (k, (x, dof)) in [(xf, g.dof[3]), (xr, g.dof[4])].into_iter().enumerate() {
+        lifted[k] = view.loads_n[k] <= 0.0;
+        let y = road(x) + ex * (q(dof) - road(x));
+        let y = y.max(y0);
+        let color = if lifted[k] { ALARM } else { BLACK };
+        ctx.draw_series(std::iter::once(
+            EmptyElement::at((x, y))
+                + Circle::new((0, -r_px), r_px, RGBColor(0x33, 0x33, 0x33).filled())
+                + Circle::new((0, -r_px), r_px / 3, WHITE.filled())
+                + Circle::new(
+                    (0, -r_px),
+                    r_px,
+                    color.stroke_width(if lifted[k] { 4 } else { 1 }),
+                ),
+        ))
+        .map_err(err)?;
+        if lifted[k] {
+            ctx.draw_series(std::iter::once(
+                EmptyElement::at((x, y))
+                    + Text::new(
+                        "LIFT-OFF",
+                        (-r_px, -2 * r_px - fs as i32 - 4),
+                        (FONT, fs).into_font().color(&ALARM),
+                    ),
+            ))
+            .map_err(err)?;
+        }
+    }
+    let contact = min_gap <= 0.0;
+    let gap_text = if contact {
+        format!("underbody touches the hump (gap {:.1} cm)", 100.0 * min_gap)
+    } else {
+        format!("underbody gap {:.1} cm", 100.0 * min_gap)
+    };
+    area.draw(&Text::new(
+        gap_text,
+        ((w as i32) / 2, 8),
+        (FONT, fs + 1)
+            .into_font()
+            .color(if contact { &ALARM } else { &BLACK }),
+    ))
+    .map_err(err)?;
+    area.present().map_err(err)?;
+    Ok(SideReadout {
+        min_gap_m: min_gap,
+        contact,
+        lifted,
+    })
+}
+
+/// The x range of the side view for a crossing of `profile` by a vehicle of wheelbase `wb`.
+pub fn side_range(profile: &Profile, wb: f64) -> (f64, f64) {
+    (-wb - 2.0, profile.length() + wb + 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::metrics::Evaluator;
+    use plotters::backend::SVGBackend;
+
+    fn svg<F: FnOnce(&DrawingArea<SVGBackend<'_>, Shift>)>(w: u32, h: u32, f: F) -> String {
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
+            f(&root);
+        }
+        out
+    }
+
+    /// The text nodes of an SVG document, trimmed.
+    fn texts(svg: &str) -> Vec<String> {
+        svg.split('>')
+            .filter_map(|part| part.split('<').next())
+            .map(|t| t.trim().to_string())
+            .filter(|t| !t.is_empty())
+            .collect()
+    }
+
+    fn standard() -> Profile {
+        crate::profile::preset("standard").unwrap()
+    }
+
+    #[test]
+    fn sweep_chart_shows_liftoff_marks_and_both_legends() {
+        let p = standard();
+        let speeds: Vec<f64> = (1..=24).map(|i| 5.0 * i as f64).collect();
+        let car = Vehicle::preset("car").unwrap();
+        let truck = Vehicle::preset("truck").unwrap();
+        let ec = Evaluator::new(&car).unwrap();
+        let et = Evaluator::new(&truck).unwrap();
+        let sc = ec.sweep(&p, &speeds).unwrap();
+        let st = et.sweep(&p, &speeds).unwrap();
+        let lc = ec.liftoff_speed_from_sweep(&p, &sc, 0.05).unwrap();
+        let lt = et.liftoff_speed_from_sweep(&p, &st, 0.05).unwrap();
+        let chart = sweep_chart(
+            Figure::SeatAcc,
+            &[
+                SweepLine {
+                    name: "car",
+                    color: CAR,
+                    sweep: &sc,
+                    liftoff_kmh: lc.or(Some(50.0)),
+                    references: vec![],
+                },
+                SweepLine {
+                    name: "truck",
+                    color: TRUCK,
+                    sweep: &st,
+                    liftoff_kmh: lt,
+                    references: vec![],
+                },
+            ],
+            Some(Desired {
+                design_kmh: 30.0,
+                above_g: 0.6,
+            }),
+        );
+        let text = svg(800, 500, |a| {
+            draw_xy(a, &chart).unwrap();
+        });
+        assert!(text.contains("car lift-off"), "no lift-off marker");
+        let t = texts(&text);
+        assert!(t.iter().any(|s| s == "car"), "no car legend: {t:?}");
+        assert!(t.iter().any(|s| s == "truck"), "no truck legend");
+        assert!(text.contains("speed (km/h)"));
+        assert!(text.contains("peak seat acceleration (g)"));
+        assert!(text.contains("desired"));
+    }
+
+    #[test]
+    fn profile_chart_flags_a_dip_and_maps_pixels_back() {
+        let p = Profile::Fourier {
+            coefficients_m: vec![0.05, 0.0, -0.06],
+            length_m: 4.0,
+        };
+        let chart = profile_chart(&p, &ProfileOverlays::default());
+        let mut frame = None;
+        let text = svg(700, 350, |a| {
+            frame = Some(draw_xy(a, &chart).unwrap());
+        });
+        assert!(text.contains("dip"), "dip not flagged");
+        assert!(text.contains("height h (cm)"));
+        let f = frame.unwrap();
+        let (x, y) = f.to_data(f.px.0 as f64, f.py.1 as f64);
+        assert!((x - f.x.0).abs() < 1e-9 && (y - f.y.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn side_view_marks_contact_and_liftoff() {
+        let p = standard();
+        let car = Vehicle::preset("car").unwrap();
+        let g = SideGeometry::of(&car);
+        // Body pushed down 20 cm: the underbody touches the hump top.
+        let q = [0.0, -0.2, 0.0, 0.0, 0.05];
+        let view = SideView {
+            geometry: &g,
+            profile: &p,
+            x_front: 3.0,
+            q: &q,
+            loads_n: [-10.0, 3000.0],
+            exaggeration: 1.0,
+            vertical_scale: 4.0,
+            x_range: side_range(&p, 2.8),
+            caption: "30 km/h".into(),
+        };
+        let mut r = None;
+        let text = svg(800, 300, |a| r = Some(draw_side_view(a, &view).unwrap()));
+        let r = r.unwrap();
+        assert!(r.contact && r.lifted == [true, false]);
+        assert!(text.contains("LIFT-OFF") && text.contains("touches"));
+    }
+
+    #[test]
+    fn history_chart_of_a_crossing() {
+        let p = standard();
+        let truck = Vehicle::preset("truck").unwrap();
+        let c = Evaluator::new(&truck).unwrap().crossing(&p, 30.0).unwrap();
+        let ch = history_chart(History::TireLoads, "truck", TRUCK, &c, Some(0.2));
+        let text = svg(600, 300, |a| {
+            draw_xy(a, &ch).unwrap();
+        });
+        assert!(text.contains("tire load (kN)") && texts(&text).iter().any(|s| s == "front"));
+        let g = SideGeometry::of(&truck);
+        let i = c.t.len() / 2;
+        let view = SideView {
+            geometry: &g,
+            profile: &p,
+            x_front: c.speed_ms * c.t[i],
+            q: &c.q[i],
+            loads_n: [
+                c.probes[probe::LOAD_FRONT][i],
+                c.probes[probe::LOAD_REAR][i],
+            ],
+            exaggeration: 5.0,
+            vertical_scale: 4.0,
+            x_range: side_range(&p, 4.2),
+            caption: String::new(),
+        };
+        let r = svg(800, 300, |a| {
+            draw_side_view(a, &view).unwrap();
+        });
+        assert!(r.contains("underbody gap"));
+    }
+}
