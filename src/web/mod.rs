@@ -1,32 +1,89 @@
 //! The browser page (wasm32 only): the one place with JS-facing code.
 //!
-//! For now it only proves the module loads: [`start`] installs the panic hook, then marks the
-//! page ready (`<body data-ready="true">`) and says so in `#status`. The designer's controls and
-//! charts will be wired here, calling the core (`model`, `profile`, `sim`, `metrics`) and
-//! nothing calling back.
+//! [`start`] installs the panic hooks first, restores the design (URL hash, then
+//! localStorage, then the default), builds the controls, draws every view once and then marks
+//! the page ready (`<body data-ready="true">`). Input events only update the [`state::Design`]
+//! and ask for an animation frame; the frame recomputes the sweeps and crossings once and
+//! repaints every view, so a burst of slider events costs one evaluation per frame.
+//!
+//! Layout: [`state`] (the serde design, URL codec), `dom` (DOM helpers), `app` (the page's
+//! state machine and drawing).
+
+mod app;
+mod dom;
+pub mod state;
 
 use wasm_bindgen::prelude::*;
 
+pub use app::{bench_promise, render_chart_into};
+
 /// Entry point, run by the wasm-bindgen glue as soon as the module is instantiated.
 ///
-/// Sets `console_error_panic_hook` first so that any later panic shows its message in the
-/// browser console. Errors (a missing `document`, say) are returned to JS, never unwrapped.
+/// Sets `console_error_panic_hook` first (plus a hook that shows the panic on the page), then
+/// mounts the app. Errors are returned to JS and shown in `#message`, never unwrapped.
 #[wasm_bindgen(start)]
 pub fn start() -> Result<(), JsValue> {
-    console_error_panic_hook::set_once();
+    install_panic_hook();
+    // The test harness loads this module without the page: mount only where it exists.
+    if dom::by_id::<web_sys::Element>("profile-chart").is_none() {
+        return Ok(());
+    }
+    if let Err(e) = app::mount() {
+        let text = e.as_string().unwrap_or_else(|| format!("{e:?}"));
+        dom::set_text("message", &format!("The page could not start: {text}"));
+        return Err(e);
+    }
+    expose_bench()?;
     mark_ready()
 }
 
-/// Sets `document.body.dataset.ready = "true"` and writes "module loaded" into `#status`.
+/// Sets `window.humpBench(steps = 60)` for the browser benchmark driver.
+fn expose_bench() -> Result<(), JsValue> {
+    let window = dom::window().ok_or("no window")?;
+    let f = Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(|n: JsValue| {
+        let steps = n.as_f64().filter(|v| v.is_finite() && *v >= 1.0).unwrap_or(60.0);
+        bench_promise(steps.min(10_000.0) as u32)
+    });
+    js_sys::Reflect::set(&window, &JsValue::from_str("humpBench"), f.as_ref())?;
+    f.forget();
+    Ok(())
+}
+
+/// Installs `console_error_panic_hook` and a hook that tells the user.
+pub fn install_panic_hook() {
+    console_error_panic_hook::set_once();
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        previous(info);
+        dom::set_text(
+            "message",
+            &format!(
+                "Internal error — the page stopped working: {info}. Reload the page: your \
+                 design is kept in the link and in this browser."
+            ),
+        );
+        if let Some(body) = dom::document().and_then(|d| d.body()) {
+            let _ = body.dataset().set("panicked", "true");
+        }
+    }));
+}
+
+/// Sets `document.body.dataset.ready = "true"` and writes "ready" into `#status`.
 fn mark_ready() -> Result<(), JsValue> {
-    let document = web_sys::window()
-        .and_then(|window| window.document())
-        .ok_or_else(|| JsValue::from_str("no window.document"))?;
+    let document = dom::document().ok_or_else(|| JsValue::from_str("no window.document"))?;
     if let Some(status) = document.get_element_by_id("status") {
-        status.set_text_content(Some("module loaded"));
+        status.set_text_content(Some("ready"));
     }
     let body = document
         .body()
         .ok_or_else(|| JsValue::from_str("document has no <body>"))?;
     body.dataset().set("ready", "true")
+}
+
+/// Benchmark hook (also set as `window.humpBench`): drags `a1` through `steps` scripted
+/// input events, each awaited until the next animation frame has repainted every view.
+/// Resolves to `{steps, p50_ms, p95_ms, max_ms, compute_p50_ms}`.
+#[wasm_bindgen(js_name = humpBench)]
+pub fn hump_bench(steps: u32) -> js_sys::Promise {
+    bench_promise(steps)
 }

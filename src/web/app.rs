@@ -1,0 +1,1433 @@
+//! The page's state machine: one [`App`] behind a thread-local cell, input handlers that edit
+//! the design and ask for a frame, and the frame that evaluates and repaints.
+
+use std::cell::RefCell;
+use std::fmt::Write as _;
+
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{Element, HtmlCanvasElement, HtmlInputElement, HtmlSelectElement, HtmlTextAreaElement};
+
+use super::dom::{self, by_id, set_hidden, set_input, set_text};
+use super::state::{Design, STORAGE_KEY};
+use crate::chart::{self, Figure, History, PlotFrame, ProfileOverlays, SideGeometry, SweepLine};
+use crate::metrics::{speed_grid, Evaluator, SpeedSweep};
+use crate::model::{Range, Vehicle};
+use crate::profile::gauge::{self, GaugeReadings, LengthUnit};
+use crate::profile::{fit, presets, Profile};
+use crate::sim::{probe, Crossing};
+
+/// Slider bounds of the coefficients, cm (the paper's GA bounds).
+const A_MAX_CM: f64 = 20.0;
+/// Slider bounds of the length, m: the paper's (0, 6] with 0.3 m as the usable minimum.
+const L_MIN_M: f64 = 0.3;
+const L_MAX_M: f64 = 6.0;
+/// Most Fourier terms the sliders offer.
+const MAX_TERMS: usize = 12;
+const NAMES: [&str; 2] = ["car", "truck"];
+
+struct GaugeFit {
+    readings: GaugeReadings,
+    measured: Profile,
+    poly: fit::Fit,
+    fourier: fit::Fit,
+}
+
+struct App {
+    design: Design,
+    ev: [Evaluator; 2],
+    standard: Option<Profile>,
+    ref_sweeps: Vec<(String, [SpeedSweep; 2])>,
+    sweeps: Option<[SpeedSweep; 2]>,
+    liftoff: [Option<f64>; 2],
+    crossings: Option<[Crossing; 2]>,
+    gauge: Option<GaugeFit>,
+    profile_frame: Option<PlotFrame>,
+    dragging: bool,
+    terms: usize,
+    // Animation.
+    anim_t: f64,
+    playing: bool,
+    last_ts: Option<f64>,
+    // Frame scheduling.
+    frame_pending: bool,
+    needs_compute: bool,
+    refs_stale: bool,
+    compute_ms: Vec<f64>,
+    persist_timer: Option<i32>,
+}
+
+thread_local! {
+    static APP: RefCell<Option<App>> = const { RefCell::new(None) };
+    static FRAME_CB: RefCell<Option<Closure<dyn FnMut(f64)>>> = const { RefCell::new(None) };
+    static PERSIST_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
+}
+
+/// Runs `f` on the app if it is mounted and not busy (never re-entrant).
+fn with_app<R>(f: impl FnOnce(&mut App) -> R) -> Option<R> {
+    APP.with(|cell| {
+        let mut guard = cell.try_borrow_mut().ok()?;
+        guard.as_mut().map(f)
+    })
+}
+
+fn message(text: &str) {
+    set_text("message", text);
+    if let Some(e) = by_id::<Element>("message") {
+        let _ = e.set_attribute("class", if text.is_empty() { "" } else { "shown" });
+    }
+}
+
+fn fmt_num(v: f64, digits: usize) -> String {
+    format!("{v:.digits$}")
+}
+
+/// Mounts the app into the page's DOM (index.html).
+pub fn mount() -> Result<(), JsValue> {
+    let (design, note) = initial_design();
+    let app = App::new(design)?;
+    APP.with(|c| *c.borrow_mut() = Some(app));
+    FRAME_CB.with(|c| {
+        *c.borrow_mut() = Some(Closure::new(|ts: f64| {
+            with_app(|app| app.on_frame(ts));
+        }))
+    });
+    PERSIST_CB.with(|c| {
+        *c.borrow_mut() = Some(Closure::new(|| {
+            with_app(|app| {
+                app.persist_timer = None;
+                app.persist();
+            });
+        }))
+    });
+    build_static_controls();
+    wire();
+    with_app(|app| {
+        app.rebuild_sliders();
+        app.sync_controls();
+        app.build_vehicle_editors();
+        app.compute_and_draw();
+    });
+    message(&note);
+    Ok(())
+}
+
+/// The design of the link, else the saved one, else the default; with a note on what failed.
+fn initial_design() -> (Design, String) {
+    let hash = dom::window()
+        .and_then(|w| w.location().hash().ok())
+        .unwrap_or_default();
+    let mut note = String::new();
+    match Design::from_hash(&hash) {
+        Ok(Some(d)) => return (d, note),
+        Ok(None) => {}
+        Err(e) => {
+            note = format!("This link's design could not be read ({e}); showing the last saved design instead.");
+        }
+    }
+    let stored = dom::window()
+        .and_then(|w| w.local_storage().ok().flatten())
+        .and_then(|s| s.get_item(STORAGE_KEY).ok().flatten());
+    if let Some(text) = stored {
+        match Design::from_json(&text) {
+            Ok(d) => return (d, note),
+            Err(e) => {
+                let _ = write!(note, " The saved design could not be read ({e}); starting from the default.");
+            }
+        }
+    }
+    (Design::default(), note.trim().to_string())
+}
+
+fn build_static_controls() {
+    if let Some(sel) = by_id::<HtmlSelectElement>("preset") {
+        let doc = dom::document();
+        if let Some(doc) = doc {
+            let add = |value: &str, text: &str| {
+                if let Ok(o) = doc.create_element("option") {
+                    let _ = o.set_attribute("value", value);
+                    o.set_text_content(Some(text));
+                    let _ = sel.append_child(&o);
+                }
+            };
+            add("", "— custom design —");
+            for p in presets() {
+                add(p.name, p.title);
+            }
+        }
+    }
+}
+
+fn wire() {
+    // Sliders and number boxes of the coefficients (delegated: rows are rebuilt).
+    dom::listen_id("coeffs", "input", |e| {
+        let Some(id) = target_id(&e) else { return };
+        with_app(|app| app.on_coeff_input(&id, false));
+    });
+    dom::listen_id("coeffs", "change", |e| {
+        let Some(id) = target_id(&e) else { return };
+        with_app(|app| app.on_coeff_input(&id, true));
+    });
+    dom::listen_id("preset", "change", |_| {
+        with_app(|app| app.on_preset());
+    });
+    dom::listen_id("to-fourier", "click", |_| {
+        with_app(|app| app.convert_to_fourier());
+    });
+    dom::listen_id("add-term", "click", |_| {
+        with_app(|app| app.change_terms(1));
+    });
+    dom::listen_id("remove-term", "click", |_| {
+        with_app(|app| app.change_terms(-1));
+    });
+    dom::listen_id("pin", "click", |_| {
+        with_app(|app| {
+            if app.design.pinned.len() >= 4 {
+                app.design.pinned.remove(0);
+            }
+            app.design.pinned.push(app.design.profile.clone());
+            app.refs_stale = true;
+            app.changed();
+        });
+    });
+    dom::listen_id("unpin", "click", |_| {
+        with_app(|app| {
+            app.design.pinned.clear();
+            app.refs_stale = true;
+            app.changed();
+        });
+    });
+    for id in [
+        "figure",
+        "speed-from",
+        "speed-to",
+        "speed-step",
+        "design-speed",
+        "desired-g",
+        "show-standard",
+        "speed",
+        "exaggeration",
+    ] {
+        let id2 = id;
+        dom::listen_id(id, "change", move |_| {
+            with_app(|app| app.on_settings(id2));
+        });
+    }
+    // Typing a speed updates on each keystroke too (not the sweep range: half-typed values).
+    dom::listen_id("speed", "input", |_| {
+        with_app(|app| app.on_settings("speed"));
+    });
+    // Profile drag.
+    if let Some(c) = by_id::<web_sys::EventTarget>("profile-chart") {
+        dom::listen(&c, "pointerdown", |e| {
+            let Ok(pe) = e.dyn_into::<web_sys::PointerEvent>() else { return };
+            if let Some(t) = pe.target().and_then(|t| t.dyn_into::<Element>().ok()) {
+                let _ = t.set_pointer_capture(pe.pointer_id());
+            }
+            pe.prevent_default();
+            with_app(|app| {
+                app.dragging = true;
+                app.drag_to(&pe);
+            });
+        });
+        dom::listen(&c, "pointermove", |e| {
+            let Ok(pe) = e.dyn_into::<web_sys::PointerEvent>() else { return };
+            with_app(|app| {
+                if app.dragging {
+                    app.drag_to(&pe);
+                }
+            });
+        });
+        for ev in ["pointerup", "pointercancel"] {
+            dom::listen(&c, ev, |_| {
+                with_app(|app| {
+                    if app.dragging {
+                        app.dragging = false;
+                        app.changed();
+                    }
+                });
+            });
+        }
+    }
+    // Playback.
+    dom::listen_id("play", "click", |_| {
+        with_app(|app| app.toggle_play());
+    });
+    dom::listen_id("scrub", "input", |_| {
+        with_app(|app| {
+            let f = dom::number("scrub", "time").unwrap_or(0.0) / 1000.0;
+            app.playing = false;
+            set_text("play", "Play");
+            app.anim_t = f * app.crossing_end();
+            app.draw_crossing();
+        });
+    });
+    // Gauge.
+    dom::listen_id("gauge-apply", "click", |_| {
+        with_app(|app| app.on_gauge_apply());
+    });
+    dom::listen_id("gauge-use-fourier", "click", |_| {
+        with_app(|app| app.use_gauge(true));
+    });
+    dom::listen_id("gauge-use-measured", "click", |_| {
+        with_app(|app| app.use_gauge(false));
+    });
+    // Vehicles.
+    for (k, name) in NAMES.iter().enumerate() {
+        dom::listen_id(&format!("vehicle-{name}"), "change", move |e| {
+            let Some(id) = target_id(&e) else { return };
+            if id == format!("{}-upload", NAMES[k]) {
+                upload(e, move |text| {
+                    with_app(|app| app.load_vehicle(k, &text));
+                });
+                return;
+            }
+            with_app(|app| app.on_vehicle_param(k, &id));
+        });
+        dom::listen_id(&format!("vehicle-{name}"), "click", move |e| {
+            let Some(id) = target_id(&e) else { return };
+            with_app(|app| app.on_vehicle_button(k, &id));
+        });
+    }
+    // Keep and share.
+    dom::listen_id("export-json", "click", |_| {
+        with_app(|app| report(dom::download_text("hump-design.json", "application/json", &app.design.to_json())));
+    });
+    dom::listen_id("import-json", "change", |e| {
+        upload(e, |text| {
+            with_app(|app| match Design::from_json(&text) {
+                Ok(d) => {
+                    app.replace_design(d);
+                    message("Design imported.");
+                }
+                Err(err) => message(&format!("Import failed, the design on screen is unchanged: {err}")),
+            });
+        });
+    });
+    dom::listen_id("export-sweep", "click", |_| {
+        with_app(|app| report(dom::download_text("hump-sweep.csv", "text/csv", &app.sweep_csv())));
+    });
+    dom::listen_id("export-history", "click", |_| {
+        with_app(|app| report(dom::download_text("hump-crossing.csv", "text/csv", &app.history_csv())));
+    });
+    for (button, canvas) in [
+        ("png-profile", "profile-chart"),
+        ("png-sweep", "sweep-chart"),
+        ("png-animation", "animation"),
+        ("png-history", "history-chart"),
+    ] {
+        dom::listen_id(button, "click", move |_| {
+            if let Some(c) = by_id::<HtmlCanvasElement>(canvas) {
+                match c.to_data_url() {
+                    Ok(url) => report(dom::download_url(&format!("hump-{canvas}.png"), &url)),
+                    Err(e) => report(Err(e)),
+                }
+            }
+        });
+    }
+    dom::listen_id("reset-all", "click", |_| {
+        with_app(|app| {
+            app.replace_design(Design::default());
+            message("Started again from the default design.");
+        });
+    });
+    if let Some(w) = dom::window() {
+        dom::listen(&w, "resize", |_| {
+            with_app(|app| app.changed());
+        });
+    }
+}
+
+fn report(r: Result<(), JsValue>) {
+    if let Err(e) = r {
+        message(&format!("Export failed: {}", e.as_string().unwrap_or_else(|| format!("{e:?}"))));
+    }
+}
+
+fn target_id(e: &web_sys::Event) -> Option<String> {
+    e.target()
+        .and_then(|t| t.dyn_into::<Element>().ok())
+        .map(|el| el.id())
+        .filter(|id| !id.is_empty())
+}
+
+/// Reads the file chosen in the event's file input as text and hands it to `f`.
+fn upload(e: web_sys::Event, f: impl FnOnce(String) + 'static) {
+    let Some(input) = e.target().and_then(|t| t.dyn_into::<HtmlInputElement>().ok()) else {
+        return;
+    };
+    let Some(file) = input.files().and_then(|l| l.get(0)) else { return };
+    input.set_value("");
+    wasm_bindgen_futures::spawn_local(async move {
+        match wasm_bindgen_futures::JsFuture::from(file.text()).await {
+            Ok(v) => f(v.as_string().unwrap_or_default()),
+            Err(_) => message("The file could not be read."),
+        }
+    });
+}
+
+fn request_frame() {
+    FRAME_CB.with(|c| {
+        if let (Some(cb), Some(w)) = (c.borrow().as_ref(), dom::window()) {
+            let _ = w.request_animation_frame(cb.as_ref().unchecked_ref());
+        }
+    });
+}
+
+/// A canvas sized to its displayed width (height from `aspect`, at least `min_h`), or None.
+fn canvas(id: &str, aspect: f64, min_h: u32) -> Option<HtmlCanvasElement> {
+    let c = by_id::<HtmlCanvasElement>(id)?;
+    let w = c.client_width();
+    if w > 0 {
+        let w = w as u32;
+        let h = ((f64::from(w) * aspect) as u32).max(min_h);
+        if c.width() != w {
+            c.set_width(w);
+        }
+        if c.height() != h {
+            c.set_height(h);
+        }
+    }
+    Some(c)
+}
+
+fn draw_on<T>(
+    c: &HtmlCanvasElement,
+    f: impl FnOnce(&DrawingArea<CanvasBackend, plotters::coord::Shift>) -> Result<T, chart::ChartError>,
+) -> Result<T, String> {
+    let backend = CanvasBackend::with_canvas_object(c.clone()).ok_or("canvas has no 2D context")?;
+    let area = backend.into_drawing_area();
+    f(&area).map_err(|e| e.to_string())
+}
+
+/// Draws the sweep chart of the default car and truck crossing `profile` into the canvas with
+/// id `canvas_id` (browser tests use it on a canvas they create).
+pub fn render_chart_into(canvas_id: &str, profile: &Profile) -> Result<(), JsValue> {
+    let c = by_id::<HtmlCanvasElement>(canvas_id).ok_or("no such canvas")?;
+    let speeds = speed_grid(5.0, 120.0, 5.0).map_err(|e| e.to_string())?;
+    let mut sweeps = Vec::new();
+    let mut lifts = Vec::new();
+    for name in NAMES {
+        let v = Vehicle::preset(name).map_err(|e| e.to_string())?;
+        let ev = Evaluator::new(&v).map_err(|e| e.to_string())?;
+        let s = ev.sweep(profile, &speeds).map_err(|e| e.to_string())?;
+        lifts.push(ev.liftoff_speed_from_sweep(profile, &s, 0.05).map_err(|e| e.to_string())?);
+        sweeps.push(s);
+    }
+    let lines = [
+        SweepLine { name: "car", color: chart::CAR, sweep: &sweeps[0], liftoff_kmh: lifts[0], references: vec![] },
+        SweepLine { name: "truck", color: chart::TRUCK, sweep: &sweeps[1], liftoff_kmh: lifts[1], references: vec![] },
+    ];
+    let ch = chart::sweep_chart(Figure::SeatAcc, &lines, None);
+    draw_on(&c, |a| chart::draw_xy(a, &ch)).map(|_| ()).map_err(JsValue::from)
+}
+
+impl App {
+    fn new(design: Design) -> Result<App, JsValue> {
+        let ev = [
+            Evaluator::new(&design.vehicles.car).map_err(|e| e.to_string())?,
+            Evaluator::new(&design.vehicles.truck).map_err(|e| e.to_string())?,
+        ];
+        let terms = match &design.profile {
+            Profile::Fourier { coefficients_m, .. } => coefficients_m.len().clamp(1, MAX_TERMS),
+            _ => 5,
+        };
+        Ok(App {
+            design,
+            ev,
+            standard: crate::profile::preset("standard").ok(),
+            ref_sweeps: Vec::new(),
+            sweeps: None,
+            liftoff: [None, None],
+            crossings: None,
+            gauge: None,
+            profile_frame: None,
+            dragging: false,
+            terms,
+            anim_t: 0.0,
+            playing: false,
+            last_ts: None,
+            frame_pending: false,
+            needs_compute: true,
+            refs_stale: true,
+            compute_ms: Vec::new(),
+            persist_timer: None,
+        })
+    }
+
+    fn vehicle(&self, k: usize) -> &Vehicle {
+        if k == 0 {
+            &self.design.vehicles.car
+        } else {
+            &self.design.vehicles.truck
+        }
+    }
+
+    /// Something changed: evaluate and repaint in the next frame, save soon.
+    fn changed(&mut self) {
+        self.needs_compute = true;
+        self.schedule();
+        self.schedule_persist();
+    }
+
+    fn schedule(&mut self) {
+        if !self.frame_pending {
+            self.frame_pending = true;
+            request_frame();
+        }
+    }
+
+    fn on_frame(&mut self, ts: f64) {
+        self.frame_pending = false;
+        if self.needs_compute {
+            self.compute_and_draw();
+        }
+        if self.playing {
+            let dt = self.last_ts.map_or(0.0, |l| (ts - l) / 1000.0).clamp(0.0, 0.1);
+            self.last_ts = Some(ts);
+            let rate = dom::select_value("rate")
+                .and_then(|r| r.parse::<f64>().ok())
+                .unwrap_or(0.25);
+            self.anim_t += dt * rate;
+            let end = self.crossing_end();
+            if self.anim_t > end {
+                self.anim_t = 0.0;
+            }
+            set_input("scrub", &format!("{:.0}", 1000.0 * self.anim_t / end.max(1e-9)));
+            self.draw_crossing();
+            self.schedule();
+        }
+    }
+
+    fn toggle_play(&mut self) {
+        self.playing = !self.playing;
+        self.last_ts = None;
+        set_text("play", if self.playing { "Pause" } else { "Play" });
+        if self.playing {
+            self.schedule();
+        }
+    }
+
+    fn crossing_end(&self) -> f64 {
+        self.crossings
+            .as_ref()
+            .map(|c| c.iter().filter_map(|x| x.t.last().copied()).fold(0.0, f64::max))
+            .unwrap_or(1.0)
+            .max(1e-3)
+    }
+
+    // ---------- shape ----------
+
+    fn rebuild_sliders(&mut self) {
+        let Some(doc) = dom::document() else { return };
+        let Some(box_) = by_id::<Element>("coeffs") else { return };
+        let mut html = String::new();
+        for n in 1..=self.terms {
+            let _ = write!(
+                html,
+                r#"<div class="slider"><label for="a{n}">a<sub>{n}</sub></label><input id="a{n}" type="range" min="-{A_MAX_CM}" max="{A_MAX_CM}" step="0.01" aria-describedby="a{n}-unit"><input id="a{n}-num" type="number" min="-{A_MAX_CM}" max="{A_MAX_CM}" step="0.01" aria-label="a{n} in cm"><span id="a{n}-unit">cm</span></div>"#
+            );
+        }
+        let _ = write!(
+            html,
+            r#"<div class="slider"><label for="length">L</label><input id="length" type="range" min="{L_MIN_M}" max="{L_MAX_M}" step="0.01" aria-describedby="length-unit"><input id="length-num" type="number" min="{L_MIN_M}" max="{L_MAX_M}" step="0.01" aria-label="length L in m"><span id="length-unit">m</span></div>"#
+        );
+        box_.set_inner_html(&html);
+        let _ = doc;
+        self.sync_controls();
+    }
+
+    /// Coefficients (cm) and length (m) the sliders show for the current profile.
+    fn slider_values(&self) -> (Vec<f64>, f64) {
+        let fourier = match &self.design.profile {
+            p @ Profile::Fourier { .. } => Some(p.clone()),
+            p => p.to_fourier(self.terms).ok(),
+        };
+        match fourier {
+            Some(Profile::Fourier {
+                coefficients_m,
+                length_m,
+            }) => (coefficients_m.iter().map(|a| 100.0 * a).collect(), length_m),
+            _ => (vec![0.0; self.terms], self.design.profile.length()),
+        }
+    }
+
+    /// Puts the design's values into every control.
+    fn sync_controls(&mut self) {
+        let (a, l) = self.slider_values();
+        for n in 1..=self.terms {
+            let v = a.get(n - 1).copied().unwrap_or(0.0);
+            set_input(&format!("a{n}"), &fmt_num(v, 2));
+            set_input(&format!("a{n}-num"), &fmt_num(v, 2));
+            dom::mark_invalid(&format!("a{n}-num"), false);
+        }
+        set_input("length", &fmt_num(l, 2));
+        set_input("length-num", &fmt_num(l, 2));
+        dom::mark_invalid("length-num", false);
+        let is_fourier = matches!(self.design.profile, Profile::Fourier { .. });
+        set_hidden("nonfourier", is_fourier);
+        let matching = presets()
+            .into_iter()
+            .find(|p| p.profile == self.design.profile);
+        if let Some(sel) = by_id::<HtmlSelectElement>("preset") {
+            sel.set_value(matching.as_ref().map_or("", |p| p.name));
+        }
+        set_text(
+            "preset-source",
+            &matching.map_or(String::new(), |p| format!("Source: {}", p.source)),
+        );
+        let s = &self.design.settings;
+        set_input("speed-from", &s.speed_from_kmh.to_string());
+        set_input("speed-to", &s.speed_to_kmh.to_string());
+        set_input("speed-step", &s.speed_step_kmh.to_string());
+        set_input("design-speed", &s.design_kmh.to_string());
+        set_input("desired-g", &s.desired_g.to_string());
+        set_input("speed", &s.crossing_kmh.to_string());
+        set_input("exaggeration", &s.exaggeration.to_string());
+        if let Some(sel) = by_id::<HtmlSelectElement>("figure") {
+            sel.set_value(&s.figure);
+        }
+        if let Some(cb) = by_id::<HtmlInputElement>("show-standard") {
+            cb.set_checked(s.show_standard);
+        }
+    }
+
+    fn on_coeff_input(&mut self, id: &str, committed: bool) {
+        let (is_num, base) = match id.strip_suffix("-num") {
+            Some(b) => (true, b),
+            None => (false, id),
+        };
+        let (mut a, mut l) = self.slider_values();
+        a.resize(self.terms, 0.0);
+        let what = if base == "length" { "L (m)".to_string() } else { format!("{base} (cm)") };
+        let value = match dom::number(id, &what) {
+            Ok(v) => v,
+            Err(e) => {
+                if committed || !is_num {
+                    dom::mark_invalid(id, true);
+                    message(&format!("{e}; the design on screen is unchanged."));
+                }
+                return;
+            }
+        };
+        if base == "length" {
+            if !(L_MIN_M..=L_MAX_M).contains(&value) {
+                dom::mark_invalid(id, true);
+                message(&format!(
+                    "L = {value} m is outside [{L_MIN_M}, {L_MAX_M}] m; the design on screen is unchanged."
+                ));
+                return;
+            }
+            l = value;
+        } else if let Some(n) = base.strip_prefix('a').and_then(|n| n.parse::<usize>().ok()) {
+            if n == 0 || n > self.terms {
+                return;
+            }
+            if value.abs() > A_MAX_CM {
+                dom::mark_invalid(id, true);
+                message(&format!(
+                    "{base} = {value} cm is outside [−{A_MAX_CM}, {A_MAX_CM}] cm; the design on screen is unchanged."
+                ));
+                return;
+            }
+            a[n - 1] = value;
+        } else {
+            return;
+        }
+        dom::mark_invalid(id, false);
+        let other = if is_num { base.to_string() } else { format!("{base}-num") };
+        set_input(&other, &fmt_num(value, 2));
+        self.design.profile = Profile::Fourier {
+            coefficients_m: a.iter().map(|c| c / 100.0).collect(),
+            length_m: l,
+        };
+        message("");
+        self.after_profile_edit();
+    }
+
+    fn after_profile_edit(&mut self) {
+        let is_fourier = matches!(self.design.profile, Profile::Fourier { .. });
+        set_hidden("nonfourier", is_fourier);
+        let matching = presets().into_iter().find(|p| p.profile == self.design.profile);
+        if let Some(sel) = by_id::<HtmlSelectElement>("preset") {
+            sel.set_value(matching.as_ref().map_or("", |p| p.name));
+        }
+        set_text("preset-source", &matching.map_or(String::new(), |p| format!("Source: {}", p.source)));
+        self.changed();
+    }
+
+    fn on_preset(&mut self) {
+        let name = dom::select_value("preset").unwrap_or_default();
+        let Some(p) = presets().into_iter().find(|p| p.name == name) else { return };
+        self.design.profile = p.profile;
+        if let Profile::Fourier { coefficients_m, .. } = &self.design.profile {
+            self.terms = coefficients_m.len().clamp(1, MAX_TERMS);
+        }
+        self.rebuild_sliders();
+        message("");
+        self.changed();
+    }
+
+    fn convert_to_fourier(&mut self) {
+        match self.design.profile.to_fourier(self.terms) {
+            Ok(p) => {
+                self.design.profile = p;
+                self.sync_controls();
+                message("Converted to Fourier sliders (least-squares projection).");
+                self.changed();
+            }
+            Err(e) => message(&format!("Could not convert: {e}")),
+        }
+    }
+
+    fn change_terms(&mut self, delta: i32) {
+        let (a, l) = self.slider_values();
+        let n = (self.terms as i32 + delta).clamp(1, MAX_TERMS as i32) as usize;
+        if n == self.terms {
+            return;
+        }
+        self.terms = n;
+        let mut a = a;
+        a.resize(n, 0.0);
+        if matches!(self.design.profile, Profile::Fourier { .. }) {
+            self.design.profile = Profile::Fourier {
+                coefficients_m: a.iter().map(|c| c / 100.0).collect(),
+                length_m: l,
+            };
+        }
+        self.rebuild_sliders();
+        self.changed();
+    }
+
+    /// Dragging the profile: the smallest change of the coefficients (least norm) that puts
+    /// the curve through the pointer at its x.
+    fn drag_to(&mut self, pe: &web_sys::PointerEvent) {
+        let (Some(frame), Some(c)) = (self.profile_frame, by_id::<HtmlCanvasElement>("profile-chart")) else {
+            return;
+        };
+        let sx = f64::from(c.width()) / f64::from(c.client_width().max(1));
+        let sy = f64::from(c.height()) / f64::from(c.client_height().max(1));
+        let (x, h_cm) = frame.to_data(f64::from(pe.offset_x()) * sx, f64::from(pe.offset_y()) * sy);
+        let (mut a, l) = self.slider_values();
+        a.resize(self.terms, 0.0);
+        if !(x > 0.0 && x < l) {
+            return;
+        }
+        let s: Vec<f64> = (1..=a.len())
+            .map(|n| (n as f64 * std::f64::consts::PI * x / l).sin())
+            .collect();
+        let h_now: f64 = a.iter().zip(&s).map(|(a, s)| a * s).sum();
+        let norm: f64 = s.iter().map(|v| v * v).sum();
+        if norm < 1e-9 {
+            return;
+        }
+        let k = (h_cm - h_now) / norm;
+        for (ai, si) in a.iter_mut().zip(&s) {
+            *ai = (*ai + k * si).clamp(-A_MAX_CM, A_MAX_CM);
+        }
+        self.design.profile = Profile::Fourier {
+            coefficients_m: a.iter().map(|c| c / 100.0).collect(),
+            length_m: l,
+        };
+        self.sync_controls();
+        self.needs_compute = true;
+        self.schedule();
+    }
+
+    // ---------- settings ----------
+
+    fn on_settings(&mut self, id: &str) {
+        let mut s = self.design.settings.clone();
+        let r: Result<(), String> = (|| {
+            match id {
+                "figure" => s.figure = dom::select_value("figure").unwrap_or_default(),
+                "speed-from" => s.speed_from_kmh = dom::number(id, "sweep from (km/h)")?,
+                "speed-to" => s.speed_to_kmh = dom::number(id, "sweep to (km/h)")?,
+                "speed-step" => s.speed_step_kmh = dom::number(id, "sweep step (km/h)")?,
+                "design-speed" => s.design_kmh = dom::number(id, "design speed (km/h)")?,
+                "desired-g" => s.desired_g = dom::number(id, "desired acceleration (g)")?,
+                "speed" => s.crossing_kmh = dom::number(id, "crossing speed (km/h)")?,
+                "exaggeration" => s.exaggeration = dom::number(id, "motion exaggeration")?,
+                "show-standard" => {
+                    s.show_standard = by_id::<HtmlInputElement>(id).is_some_and(|c| c.checked())
+                }
+                _ => {}
+            }
+            s.validate()
+        })();
+        match r {
+            Ok(()) => {
+                dom::mark_invalid(id, false);
+                let sweep_changed = s.speed_from_kmh != self.design.settings.speed_from_kmh
+                    || s.speed_to_kmh != self.design.settings.speed_to_kmh
+                    || s.speed_step_kmh != self.design.settings.speed_step_kmh;
+                self.design.settings = s;
+                if sweep_changed {
+                    self.refs_stale = true;
+                }
+                message("");
+                self.changed();
+            }
+            Err(e) => {
+                dom::mark_invalid(id, true);
+                message(&format!("{e}; the last good settings stay in force."));
+            }
+        }
+    }
+
+    // ---------- evaluation and drawing ----------
+
+    fn compute_and_draw(&mut self) {
+        let t0 = dom::now_ms();
+        self.needs_compute = false;
+        if let Err(e) = self.compute() {
+            message(&format!("Evaluation failed: {e}"));
+        }
+        self.draw_all();
+        self.compute_ms.push(dom::now_ms() - t0);
+        if self.compute_ms.len() > 500 {
+            self.compute_ms.remove(0);
+        }
+    }
+
+    fn speeds(&self) -> Result<Vec<f64>, String> {
+        let s = &self.design.settings;
+        speed_grid(s.speed_from_kmh, s.speed_to_kmh, s.speed_step_kmh).map_err(|e| e.to_string())
+    }
+
+    fn compute(&mut self) -> Result<(), String> {
+        let speeds = self.speeds()?;
+        let p = &self.design.profile;
+        let sweeps = [
+            self.ev[0].sweep(p, &speeds).map_err(|e| e.to_string())?,
+            self.ev[1].sweep(p, &speeds).map_err(|e| e.to_string())?,
+        ];
+        for k in 0..2 {
+            self.liftoff[k] = self.ev[k]
+                .liftoff_speed_from_sweep(p, &sweeps[k], 0.05)
+                .map_err(|e| e.to_string())?;
+        }
+        self.sweeps = Some(sweeps);
+        if self.refs_stale {
+            self.refs_stale = false;
+            self.ref_sweeps.clear();
+            let mut refs: Vec<(String, Profile)> = Vec::new();
+            if let Some(std) = &self.standard {
+                refs.push(("standard hump".into(), std.clone()));
+            }
+            for (i, pin) in self.design.pinned.iter().enumerate() {
+                refs.push((format!("pin {}", i + 1), pin.clone()));
+            }
+            for (label, prof) in refs {
+                let a = self.ev[0].sweep(&prof, &speeds).map_err(|e| e.to_string())?;
+                let b = self.ev[1].sweep(&prof, &speeds).map_err(|e| e.to_string())?;
+                self.ref_sweeps.push((label, [a, b]));
+            }
+        }
+        let v = self.design.settings.crossing_kmh;
+        let crossings = [
+            self.ev[0].crossing(p, v).map_err(|e| e.to_string())?,
+            self.ev[1].crossing(p, v).map_err(|e| e.to_string())?,
+        ];
+        self.crossings = Some(crossings);
+        let end = self.crossing_end();
+        if self.anim_t > end {
+            self.anim_t = 0.0;
+        }
+        Ok(())
+    }
+
+    fn draw_all(&mut self) {
+        let mut errors = Vec::new();
+        if let Err(e) = self.draw_profile() {
+            errors.push(e);
+        }
+        if let Err(e) = self.draw_sweep() {
+            errors.push(e);
+        }
+        self.draw_numbers();
+        self.draw_crossing();
+        if !errors.is_empty() {
+            message(&errors.join("; "));
+        }
+    }
+
+    fn draw_numbers(&self) {
+        let st = self.design.profile.stats();
+        set_text("stat-height", &format!("{:.1} cm", 100.0 * st.height_m));
+        set_text("stat-length", &format!("{:.2} m", st.length_m));
+        set_text(
+            "stat-slope",
+            &format!("{:.1} % (1:{:.0})", 100.0 * st.max_slope, 1.0 / st.max_slope.max(1e-9)),
+        );
+        let dip = match st.dip_at_m {
+            Some(x) => format!("⚠ {:.2} cm at x = {:.2} m — dips below the road", 100.0 * st.max_dip_m, x),
+            None => "none".into(),
+        };
+        set_text("stat-dip", &dip);
+        if let Some(e) = by_id::<Element>("stat-dip") {
+            let _ = e.set_attribute("class", if st.dip_at_m.is_some() { "alarm" } else { "" });
+        }
+        for (k, name) in NAMES.iter().enumerate() {
+            set_text(
+                &format!("liftoff-{name}"),
+                &self.liftoff[k].map_or("none".to_string(), |v| fmt_num(v, 1)),
+            );
+            set_text(
+                &format!("critical-{name}"),
+                &fmt_num(self.ev[k].critical_speed_kmh(&self.design.profile), 0),
+            );
+        }
+        let s = &self.design.settings;
+        set_text(
+            "sweep-note",
+            &format!(
+                "Speeds {}–{} km/h every {} km/h. Lift-off speeds refined to 0.05 km/h; \"none\" means no wheel lifts off in this range. Above a lift-off speed the linear model is no longer physical.",
+                s.speed_from_kmh, s.speed_to_kmh, s.speed_step_kmh
+            ),
+        );
+        let v = s.crossing_kmh;
+        let mut past = Vec::new();
+        for (k, name) in NAMES.iter().enumerate() {
+            if let Some(l) = self.liftoff[k] {
+                if v >= l {
+                    past.push(format!("the {name} lifts a wheel off from {l:.1} km/h"));
+                }
+            }
+        }
+        if past.is_empty() {
+            set_hidden("physical", true);
+        } else {
+            set_text(
+                "physical",
+                &format!(
+                    "At {v} km/h {}: past the lift-off speed the linear model is no longer physical (it pulls the wheel onto the road).",
+                    past.join(" and ")
+                ),
+            );
+            set_hidden("physical", false);
+        }
+    }
+
+    fn draw_profile(&mut self) -> Result<(), String> {
+        let mut ov = ProfileOverlays::default();
+        if self.design.settings.show_standard {
+            if let Some(s) = &self.standard {
+                ov.references.push(("standard hump".into(), s.clone()));
+            }
+        }
+        for (i, p) in self.design.pinned.iter().enumerate() {
+            ov.references.push((format!("pin {}", i + 1), p.clone()));
+        }
+        if let Some(g) = &self.gauge {
+            if let Profile::Sampled { x_m, h_m } = &g.measured {
+                ov.measured = Some((x_m.clone(), h_m.clone()));
+            }
+            ov.fits.push(("polynomial fit".into(), g.poly.profile.clone(), chart::MEASURED));
+            ov.fits.push(("Fourier fit".into(), g.fourier.profile.clone(), RGBColor(0x8a, 0x2a, 0xa0)));
+        }
+        let ch = chart::profile_chart(&self.design.profile, &ov);
+        let c = canvas("profile-chart", 0.5, 240).ok_or("no profile chart")?;
+        self.profile_frame = Some(draw_on(&c, |a| chart::draw_xy(a, &ch))?);
+        Ok(())
+    }
+
+    fn draw_sweep(&self) -> Result<(), String> {
+        let Some(sw) = &self.sweeps else { return Ok(()) };
+        let figure = Figure::from_key(&self.design.settings.figure).unwrap_or(Figure::SeatAcc);
+        let lines: Vec<SweepLine<'_>> = (0..2)
+            .map(|k| SweepLine {
+                name: NAMES[k],
+                color: if k == 0 { chart::CAR } else { chart::TRUCK },
+                sweep: &sw[k],
+                liftoff_kmh: self.liftoff[k],
+                references: self
+                    .ref_sweeps
+                    .iter()
+                    .filter(|(l, _)| self.design.settings.show_standard || l != "standard hump")
+                    .map(|(l, s)| (l.clone(), &s[k]))
+                    .collect(),
+            })
+            .collect();
+        let s = &self.design.settings;
+        let ch = chart::sweep_chart(
+            figure,
+            &lines,
+            Some(chart::Desired {
+                design_kmh: s.design_kmh,
+                above_g: s.desired_g,
+            }),
+        );
+        let c = canvas("sweep-chart", 0.45, 320).ok_or("no sweep chart")?;
+        draw_on(&c, |a| chart::draw_xy(a, &ch))?;
+        Ok(())
+    }
+
+    /// Index of the sample at or before `t`.
+    fn sample_at(c: &Crossing, t: f64) -> usize {
+        match c.t.iter().position(|&x| x > t) {
+            Some(0) => 0,
+            Some(i) => i - 1,
+            None => c.t.len().saturating_sub(1),
+        }
+    }
+
+    fn draw_crossing(&self) {
+        let Some(cr) = &self.crossings else { return };
+        let t = self.anim_t;
+        set_text("time-readout", &format!("{t:.2} s"));
+        let v = self.design.settings.crossing_kmh;
+        if let Some(c) = canvas("animation", 0.5, 380) {
+            let r = draw_on(&c, |area| {
+                let halves = area.split_evenly((2, 1));
+                for (k, half) in halves.iter().enumerate() {
+                    let c = &cr[k];
+                    let g = SideGeometry::of(self.vehicle(k));
+                    let i = Self::sample_at(c, t);
+                    let empty = Vec::new();
+                    let q = c.q.get(i).unwrap_or(&empty);
+                    let loads = [
+                        c.probes[probe::LOAD_FRONT].get(i).copied().unwrap_or(1.0),
+                        c.probes[probe::LOAD_REAR].get(i).copied().unwrap_or(1.0),
+                    ];
+                    let wb = g.b1 + g.b2;
+                    let view = chart::SideView {
+                        geometry: &g,
+                        profile: &self.design.profile,
+                        x_front: c.speed_ms * c.t.get(i).copied().unwrap_or(0.0),
+                        q,
+                        loads_n: loads,
+                        exaggeration: self.design.settings.exaggeration,
+                        vertical_scale: 4.0,
+                        x_range: chart::side_range(&self.design.profile, wb),
+                        caption: format!("{} at {v} km/h, t = {:.2} s", NAMES[k], c.t.get(i).copied().unwrap_or(0.0)),
+                    };
+                    chart::draw_side_view(half, &view)?;
+                }
+                Ok(())
+            });
+            if let Err(e) = r {
+                message(&e);
+            }
+        }
+        if let Some(c) = canvas("history-chart", 0.62, 480) {
+            let wide = c.width() >= 700;
+            let r = draw_on(&c, |area| {
+                let cells = if wide { area.split_evenly((3, 2)) } else { area.split_evenly((6, 1)) };
+                let kinds = [History::SeatAcc, History::TireLoads, History::Gap];
+                for (row, what) in kinds.iter().enumerate() {
+                    for k in 0..2 {
+                        let idx = if wide { row * 2 + k } else { k * 3 + row };
+                        let color = if k == 0 { chart::CAR } else { chart::TRUCK };
+                        let ch = chart::history_chart(*what, NAMES[k], color, &cr[k], Some(t));
+                        chart::draw_xy(&cells[idx], &ch)?;
+                    }
+                }
+                Ok(())
+            });
+            if let Err(e) = r {
+                message(&e);
+            }
+        }
+    }
+
+    // ---------- gauge ----------
+
+    fn on_gauge_apply(&mut self) {
+        let text = by_id::<HtmlTextAreaElement>("gauge-text").map(|t| t.value()).unwrap_or_default();
+        let unit: LengthUnit = dom::select_value("gauge-unit")
+            .and_then(|u| u.parse().ok())
+            .unwrap_or(LengthUnit::Cm);
+        let opt = |id: &str, what: &str| -> Result<Option<f64>, String> {
+            let t = dom::input_value(id).unwrap_or_default();
+            if t.trim().is_empty() {
+                Ok(None)
+            } else {
+                dom::number(id, what).map(Some)
+            }
+        };
+        let r: Result<GaugeFit, String> = (|| {
+            let y0 = opt("gauge-y0", "y0")?;
+            let spacing = opt("gauge-spacing", "spacing (m)")?;
+            let readings = gauge::parse(&text, unit, y0, spacing).map_err(|e| e.to_string())?;
+            let measured = readings.to_profile().map_err(|e| e.to_string())?;
+            let Profile::Sampled { x_m, h_m } = &measured else {
+                return Err("unexpected profile kind".into());
+            };
+            let degree = fit::DEFAULT_DEGREE.min(x_m.len().saturating_sub(1)).max(1);
+            let terms = fit::DEFAULT_TERMS.min(x_m.len().saturating_sub(1)).max(1);
+            let poly = fit::polynomial(x_m, h_m, degree).map_err(|e| e.to_string())?;
+            let fourier = fit::fourier(x_m, h_m, terms).map_err(|e| e.to_string())?;
+            Ok(GaugeFit { readings, measured, poly, fourier })
+        })();
+        match r {
+            Ok(g) => {
+                dom::mark_invalid("gauge-text", false);
+                set_text(
+                    "gauge-report",
+                    &format!(
+                        "{} points over {:.2} m, highest {:.1} cm. Polynomial fit: RMS residual {:.2} mm, max {:.2} mm. Fourier fit ({} terms): RMS {:.2} mm, max {:.2} mm.",
+                        g.readings.x_m.len(),
+                        g.measured.length(),
+                        100.0 * g.measured.stats().height_m,
+                        1000.0 * g.poly.rms_residual_m,
+                        1000.0 * g.poly.max_residual_m,
+                        match &g.fourier.profile { Profile::Fourier { coefficients_m, .. } => coefficients_m.len(), _ => 0 },
+                        1000.0 * g.fourier.rms_residual_m,
+                        1000.0 * g.fourier.max_residual_m,
+                    ),
+                );
+                self.gauge = Some(g);
+                for id in ["gauge-use-fourier", "gauge-use-measured"] {
+                    if let Some(b) = by_id::<web_sys::HtmlButtonElement>(id) {
+                        b.set_disabled(false);
+                    }
+                }
+                message("");
+                self.draw_gauge();
+                let _ = self.draw_profile();
+            }
+            Err(e) => {
+                dom::mark_invalid("gauge-text", true);
+                message(&format!("Gauge readings not used — {e}. The design on screen is unchanged."));
+            }
+        }
+    }
+
+    fn draw_gauge(&self) {
+        let Some(g) = &self.gauge else { return };
+        let Profile::Sampled { x_m, .. } = &g.measured else { return };
+        let ch = chart::XyChart {
+            title: "Residuals of the fits (measured − fit)".into(),
+            x_label: "x (m)".into(),
+            y_label: "residual (mm)".into(),
+            series: vec![
+                chart::Series {
+                    label: "polynomial".into(),
+                    x: x_m.clone(),
+                    y: g.poly.residuals_m.iter().map(|r| 1000.0 * r).collect(),
+                    color: chart::MEASURED,
+                    stroke: chart::Stroke::Points(4),
+                },
+                chart::Series {
+                    label: "Fourier".into(),
+                    x: x_m.clone(),
+                    y: g.fourier.residuals_m.iter().map(|r| 1000.0 * r).collect(),
+                    color: RGBColor(0x8a, 0x2a, 0xa0),
+                    stroke: chart::Stroke::Points(3),
+                },
+            ],
+            ..Default::default()
+        };
+        if let Some(c) = canvas("gauge-residuals", 0.42, 220) {
+            if let Err(e) = draw_on(&c, |a| chart::draw_xy(a, &ch)) {
+                message(&e);
+            }
+        }
+    }
+
+    fn use_gauge(&mut self, fourier: bool) {
+        let Some(g) = &self.gauge else { return };
+        if fourier {
+            let p = g.fourier.profile.clone();
+            if let Profile::Fourier { coefficients_m, length_m } = &p {
+                if *length_m > L_MAX_M || coefficients_m.iter().any(|a| a.abs() * 100.0 > A_MAX_CM) {
+                    message("Note: the fitted shape lies outside the slider bounds; the number boxes show its true values.");
+                }
+                self.terms = coefficients_m.len().clamp(1, MAX_TERMS);
+            }
+            self.design.profile = p;
+        } else {
+            self.design.profile = g.measured.clone();
+        }
+        self.rebuild_sliders();
+        self.after_profile_edit();
+    }
+
+    // ---------- vehicles ----------
+
+    fn build_vehicle_editors(&self) {
+        for (k, name) in NAMES.iter().enumerate() {
+            let v = self.vehicle(k);
+            let Some(box_) = by_id::<Element>(&format!("vehicle-{name}")) else { continue };
+            let mut html = format!(
+                r#"<h3>{}</h3><div class="row"><button id="{name}-reset" type="button">Reset to preset</button><button id="{name}-download" type="button">Download JSON</button><label class="file">Upload JSON <input id="{name}-upload" type="file" accept=".json,application/json"></label></div><p id="{name}-modes" class="note"></p><table class="params"><thead><tr><th>parameter</th><th>value</th><th>unit</th><th>preset and standing</th></tr></thead><tbody>"#,
+                if k == 0 { "Car (5 DOF half car)" } else { "Truck (7 DOF cab-over half truck)" }
+            );
+            let values = v.to_value();
+            for p in v.parameters() {
+                let val = values.get(p.key).and_then(|x| x.as_f64()).unwrap_or(p.default);
+                let range = match p.range {
+                    Range::Positive => "> 0",
+                    Range::NonNegative => "≥ 0",
+                    Range::Any => "any",
+                };
+                let _ = write!(
+                    html,
+                    r#"<tr><td><label for="{name}-{key}"><code>{key}</code> {desc}</label></td><td><input id="{name}-{key}" type="number" step="any" value="{val}" aria-describedby="{name}-{key}-err"><span id="{name}-{key}-err" class="err" role="alert"></span></td><td>{unit}</td><td class="standing">{def} · {standing} · {range}</td></tr>"#,
+                    key = p.key,
+                    desc = p.description,
+                    unit = p.unit,
+                    def = p.default,
+                    standing = p.standing,
+                );
+            }
+            html.push_str("</tbody></table>");
+            box_.set_inner_html(&html);
+            self.show_modes(k);
+        }
+    }
+
+    fn show_modes(&self, k: usize) {
+        let text = match self.ev[k].model().modes() {
+            Ok(m) => format!(
+                "Undamped natural frequencies: {} Hz.",
+                m.frequencies_hz.iter().map(|f| format!("{f:.2}")).collect::<Vec<_>>().join(", ")
+            ),
+            Err(e) => e.to_string(),
+        };
+        set_text(&format!("{}-modes", NAMES[k]), &text);
+    }
+
+    fn set_vehicle(&mut self, k: usize, v: Vehicle) -> Result<(), String> {
+        let ev = Evaluator::new(&v).map_err(|e| e.to_string())?;
+        self.ev[k] = ev;
+        if k == 0 {
+            self.design.vehicles.car = v;
+        } else {
+            self.design.vehicles.truck = v;
+        }
+        self.refs_stale = true;
+        self.show_modes(k);
+        self.changed();
+        Ok(())
+    }
+
+    fn on_vehicle_param(&mut self, k: usize, id: &str) {
+        let name = NAMES[k];
+        let Some(key) = id.strip_prefix(&format!("{name}-")) else { return };
+        let err_id = format!("{id}-err");
+        let r = dom::number(id, key).and_then(|v| {
+            let nv = self.vehicle(k).with(key, v).map_err(|e| e.to_string())?;
+            self.set_vehicle(k, nv)
+        });
+        match r {
+            Ok(()) => {
+                set_text(&err_id, "");
+                dom::mark_invalid(id, false);
+                message("");
+            }
+            Err(e) => {
+                set_text(&err_id, &e);
+                dom::mark_invalid(id, true);
+                message(&format!("{name}: {e}; the last good {name} stays in use."));
+            }
+        }
+    }
+
+    fn on_vehicle_button(&mut self, k: usize, id: &str) {
+        let name = NAMES[k];
+        if id == format!("{name}-reset") {
+            if let Ok(v) = Vehicle::preset(name) {
+                if let Err(e) = self.set_vehicle(k, v) {
+                    message(&e);
+                }
+                self.build_vehicle_editors();
+            }
+        } else if id == format!("{name}-download") {
+            report(dom::download_text(&format!("{name}.json"), "application/json", &self.vehicle(k).to_json()));
+        }
+    }
+
+    fn load_vehicle(&mut self, k: usize, text: &str) {
+        let name = NAMES[k];
+        let r = Vehicle::from_json(text).map_err(|e| e.to_string()).and_then(|v| {
+            if v.kind() != name {
+                return Err(format!("the file holds a {}, not a {name}", v.kind()));
+            }
+            self.set_vehicle(k, v)
+        });
+        match r {
+            Ok(()) => {
+                self.build_vehicle_editors();
+                message(&format!("{name} loaded."));
+            }
+            Err(e) => message(&format!("{name} file not used: {e}. The last good {name} stays in use.")),
+        }
+    }
+
+    // ---------- keep and share ----------
+
+    fn replace_design(&mut self, d: Design) {
+        let ev = (|| -> Result<[Evaluator; 2], String> {
+            Ok([
+                Evaluator::new(&d.vehicles.car).map_err(|e| e.to_string())?,
+                Evaluator::new(&d.vehicles.truck).map_err(|e| e.to_string())?,
+            ])
+        })();
+        match ev {
+            Ok(ev) => {
+                self.ev = ev;
+                self.terms = match &d.profile {
+                    Profile::Fourier { coefficients_m, .. } => coefficients_m.len().clamp(1, MAX_TERMS),
+                    _ => 5,
+                };
+                self.design = d;
+                self.refs_stale = true;
+                self.rebuild_sliders();
+                self.build_vehicle_editors();
+                self.changed();
+            }
+            Err(e) => message(&format!("Design not used: {e}")),
+        }
+    }
+
+    fn schedule_persist(&mut self) {
+        let Some(w) = dom::window() else { return };
+        if let Some(t) = self.persist_timer.take() {
+            w.clear_timeout_with_handle(t);
+        }
+        PERSIST_CB.with(|c| {
+            if let Some(cb) = c.borrow().as_ref() {
+                self.persist_timer = w
+                    .set_timeout_with_callback_and_timeout_and_arguments_0(cb.as_ref().unchecked_ref(), 400)
+                    .ok();
+            }
+        });
+    }
+
+    fn persist(&self) {
+        let Some(w) = dom::window() else { return };
+        let hash = self.design.to_hash();
+        if let Ok(h) = w.history() {
+            let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&hash));
+        }
+        if let Ok(Some(s)) = w.local_storage() {
+            let _ = s.set_item(STORAGE_KEY, &serde_json::to_string(&self.design).unwrap_or_default());
+        }
+    }
+
+    fn sweep_csv(&self) -> String {
+        let mut out = String::from("speed_kmh");
+        for name in NAMES {
+            let _ = write!(
+                out,
+                ",{name}_peak_seat_acc_g,{name}_peak_pitch_acc_rads2,{name}_sws_front_m,{name}_sws_rear_m,{name}_min_tire_load_front_n,{name}_min_tire_load_rear_n,{name}_min_gap_m,{name}_liftoff"
+            );
+        }
+        out.push('\n');
+        let Some(sw) = &self.sweeps else { return out };
+        for (i, v) in sw[0].speeds_kmh.iter().enumerate() {
+            let _ = write!(out, "{v}");
+            for s in sw.iter() {
+                if let Some(r) = s.reports.get(i) {
+                    let _ = write!(
+                        out,
+                        ",{},{},{},{},{},{},{},{}",
+                        r.peak_seat_acc_ms2 / crate::G,
+                        r.peak_pitch_acc_rads2,
+                        r.sws_m[0],
+                        r.sws_m[1],
+                        r.min_tire_load_n[0],
+                        r.min_tire_load_n[1],
+                        r.min_gap_m,
+                        r.liftoff.is_some()
+                    );
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    fn history_csv(&self) -> String {
+        let mut out = String::from("vehicle,t_s,road_front_m,road_rear_m,seat_acc_g,load_front_n,load_rear_n,min_gap_m\n");
+        let Some(cr) = &self.crossings else { return out };
+        for (k, c) in cr.iter().enumerate() {
+            for i in 0..c.t.len() {
+                let _ = writeln!(
+                    out,
+                    "{},{},{},{},{},{},{},{}",
+                    NAMES[k],
+                    c.t[i],
+                    c.road[0].get(i).copied().unwrap_or(f64::NAN),
+                    c.road[1].get(i).copied().unwrap_or(f64::NAN),
+                    c.probes[probe::SEAT_ACC][i] / crate::G,
+                    c.probes[probe::LOAD_FRONT][i],
+                    c.probes[probe::LOAD_REAR][i],
+                    c.gap.get(i).copied().unwrap_or(f64::NAN),
+                );
+            }
+        }
+        out
+    }
+}
+
+// ---------- benchmark ----------
+
+fn next_frame() -> js_sys::Promise {
+    js_sys::Promise::new(&mut |resolve, _| {
+        if let Some(w) = dom::window() {
+            let _ = w.request_animation_frame(&resolve);
+        }
+    })
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i.min(sorted.len() - 1)]
+}
+
+/// The promise behind `humpBench(steps)`.
+pub fn bench_promise(steps: u32) -> js_sys::Promise {
+    wasm_bindgen_futures::future_to_promise(async move {
+        let slider = by_id::<HtmlInputElement>("a1").ok_or("no slider a1 on this page")?;
+        let original = slider.value();
+        let start: f64 = original.parse().unwrap_or(5.0);
+        with_app(|app| app.compute_ms.clear());
+        let mut times = Vec::with_capacity(steps as usize);
+        wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
+        for i in 0..steps.max(1) {
+            let phase = f64::from(i) / f64::from(steps.max(1));
+            let v = (start + 3.0 * (2.0 * std::f64::consts::PI * phase).sin()).clamp(-A_MAX_CM, A_MAX_CM);
+            let t0 = dom::now_ms();
+            slider.set_value(&format!("{v:.2}"));
+            let ev = web_sys::Event::new_with_event_init_dict("input", &{
+                let init = web_sys::EventInit::new();
+                init.set_bubbles(true);
+                init
+            })?;
+            slider.dispatch_event(&ev)?;
+            // The app's frame callback was requested by the input handler, so it runs before
+            // this one in the same frame.
+            wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
+            times.push(dom::now_ms() - t0);
+        }
+        slider.set_value(&original);
+        let ev = web_sys::Event::new_with_event_init_dict("input", &{
+            let init = web_sys::EventInit::new();
+            init.set_bubbles(true);
+            init
+        })?;
+        slider.dispatch_event(&ev)?;
+        let mut compute = with_app(|app| app.compute_ms.clone()).unwrap_or_default();
+        compute.sort_by(f64::total_cmp);
+        times.sort_by(f64::total_cmp);
+        let out = js_sys::Object::new();
+        let set = |k: &str, v: f64| {
+            let _ = js_sys::Reflect::set(&out, &JsValue::from_str(k), &JsValue::from_f64(v));
+        };
+        set("steps", times.len() as f64);
+        set("p50_ms", percentile(&times, 0.5));
+        set("p95_ms", percentile(&times, 0.95));
+        set("max_ms", times.last().copied().unwrap_or(f64::NAN));
+        set("compute_p50_ms", percentile(&compute, 0.5));
+        set("compute_p95_ms", percentile(&compute, 0.95));
+        Ok(out.into())
+    })
+}

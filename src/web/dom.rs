@@ -1,0 +1,127 @@
+//! Small DOM helpers: lookups by id, text, listeners, downloads. Nothing here unwraps a value
+//! that comes from JS; a missing element is skipped.
+
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{Document, Element, HtmlElement, HtmlInputElement, HtmlSelectElement, Window};
+
+/// The window (present on every page this module runs in).
+pub fn window() -> Option<Window> {
+    web_sys::window()
+}
+
+/// The document.
+pub fn document() -> Option<Document> {
+    window().and_then(|w| w.document())
+}
+
+/// Element by id, cast to `T`.
+pub fn by_id<T: JsCast>(id: &str) -> Option<T> {
+    document()?.get_element_by_id(id)?.dyn_into::<T>().ok()
+}
+
+/// Sets the text of an element.
+pub fn set_text(id: &str, text: &str) {
+    if let Some(e) = by_id::<Element>(id) {
+        e.set_text_content(Some(text));
+    }
+}
+
+/// Shows or hides an element.
+pub fn set_hidden(id: &str, hidden: bool) {
+    if let Some(e) = by_id::<HtmlElement>(id) {
+        e.set_hidden(hidden);
+    }
+}
+
+/// The value of an input.
+pub fn input_value(id: &str) -> Option<String> {
+    by_id::<HtmlInputElement>(id).map(|i| i.value())
+}
+
+/// Sets the value of an input.
+pub fn set_input(id: &str, value: &str) {
+    if let Some(i) = by_id::<HtmlInputElement>(id) {
+        if i.value() != value {
+            i.set_value(value);
+        }
+    }
+}
+
+/// The value of a select.
+pub fn select_value(id: &str) -> Option<String> {
+    by_id::<HtmlSelectElement>(id).map(|s| s.value())
+}
+
+/// A number typed into an input, with a message naming `what` when it is not one.
+pub fn number(id: &str, what: &str) -> Result<f64, String> {
+    let text = input_value(id).unwrap_or_default();
+    let v: f64 = text
+        .trim()
+        .replace(',', ".")
+        .parse()
+        .map_err(|_| format!("{what}: `{text}` is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{what}: must be finite"))
+    }
+}
+
+/// Marks an input invalid (or valid) for assistive technology and the CSS.
+pub fn mark_invalid(id: &str, invalid: bool) {
+    if let Some(e) = by_id::<Element>(id) {
+        let _ = if invalid {
+            e.set_attribute("aria-invalid", "true")
+        } else {
+            e.remove_attribute("aria-invalid")
+        };
+    }
+}
+
+/// Adds a listener that lives as long as the page.
+pub fn listen(target: &web_sys::EventTarget, event: &str, f: impl FnMut(web_sys::Event) + 'static) {
+    let closure = Closure::<dyn FnMut(web_sys::Event)>::new(f);
+    let _ = target.add_event_listener_with_callback(event, closure.as_ref().unchecked_ref());
+    closure.forget();
+}
+
+/// Adds a listener to the element with this id (no-op if it is missing).
+pub fn listen_id(id: &str, event: &str, f: impl FnMut(web_sys::Event) + 'static) {
+    if let Some(e) = by_id::<web_sys::EventTarget>(id) {
+        listen(&e, event, f);
+    }
+}
+
+/// Offers `data` as a file download.
+pub fn download_text(name: &str, mime: &str, data: &str) -> Result<(), JsValue> {
+    let parts = js_sys::Array::of1(&JsValue::from_str(data));
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type(mime);
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob)?;
+    let r = download_url(name, &url);
+    web_sys::Url::revoke_object_url(&url)?;
+    r
+}
+
+/// Clicks a temporary download link to `url`.
+pub fn download_url(name: &str, url: &str) -> Result<(), JsValue> {
+    let doc = document().ok_or("no document")?;
+    let a: web_sys::HtmlAnchorElement = doc.create_element("a")?.dyn_into()?;
+    a.set_href(url);
+    a.set_download(name);
+    let body = doc.body().ok_or("no body")?;
+    body.append_child(&a)?;
+    a.click();
+    body.remove_child(&a)?;
+    Ok(())
+}
+
+/// `performance.now()` in ms (0 when unavailable).
+pub fn now_ms() -> f64 {
+    window()
+        .and_then(|w| w.performance())
+        .map(|p| p.now())
+        .unwrap_or(0.0)
+}

@@ -1,0 +1,266 @@
+//! The page's whole state as one serde struct, [`Design`]: the profile, both vehicles and the
+//! settings. It is what the URL hash, localStorage and the JSON export hold.
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use crate::model::{HalfCar, HalfTruck, Vehicle};
+use crate::profile::{preset, Profile};
+
+/// Current format version of [`Design`].
+pub const VERSION: u32 = 1;
+
+/// Prefix of the URL hash that carries a design.
+pub const HASH_PREFIX: &str = "#d=";
+
+/// localStorage key of the last design.
+pub const STORAGE_KEY: &str = "hump-design";
+
+/// Settings of the views (user units: km/h, g).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Settings {
+    /// Sweep from, km/h (default 5).
+    pub speed_from_kmh: f64,
+    /// Sweep to, km/h (default 120).
+    pub speed_to_kmh: f64,
+    /// Sweep step, km/h (default 1).
+    pub speed_step_kmh: f64,
+    /// Design (allowable) speed of the desired step, km/h (default 30).
+    pub design_kmh: f64,
+    /// Desired peak seat acceleration above the design speed, g (default 0.6).
+    pub desired_g: f64,
+    /// Speed of the watched crossing, km/h (default 30).
+    pub crossing_kmh: f64,
+    /// Figure of the sweep chart ("seat", "pitch", "sws", "tire", "clearance").
+    pub figure: String,
+    /// Exaggeration of the displacements in the side view (default 5).
+    pub exaggeration: f64,
+    /// Show the standard sinusoidal hump as a reference (default true).
+    pub show_standard: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            speed_from_kmh: 5.0,
+            speed_to_kmh: 120.0,
+            speed_step_kmh: 1.0,
+            design_kmh: 30.0,
+            desired_g: 0.6,
+            crossing_kmh: 30.0,
+            figure: "seat".into(),
+            exaggeration: 5.0,
+            show_standard: true,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks every setting; the message names the setting.
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be a number > 0 (got {v})"))
+            }
+        };
+        pos("sweep from (km/h)", self.speed_from_kmh)?;
+        pos("sweep step (km/h)", self.speed_step_kmh)?;
+        pos("crossing speed (km/h)", self.crossing_kmh)?;
+        pos("design speed (km/h)", self.design_kmh)?;
+        pos("exaggeration", self.exaggeration)?;
+        if !(self.desired_g.is_finite() && self.desired_g >= 0.0) {
+            return Err(format!("desired acceleration must be ≥ 0 g (got {})", self.desired_g));
+        }
+        if !(self.speed_to_kmh.is_finite()
+            && self.speed_to_kmh >= self.speed_from_kmh
+            && self.speed_to_kmh <= 400.0)
+        {
+            return Err(format!(
+                "sweep to must be between sweep from ({}) and 400 km/h (got {})",
+                self.speed_from_kmh, self.speed_to_kmh
+            ));
+        }
+        if self.crossing_kmh > 400.0 {
+            return Err("crossing speed must be ≤ 400 km/h".into());
+        }
+        let n = (self.speed_to_kmh - self.speed_from_kmh) / self.speed_step_kmh;
+        if n > 2000.0 {
+            return Err(format!(
+                "the sweep has {n:.0} speeds; at most 2000 (use a larger step)"
+            ));
+        }
+        if crate::chart::Figure::from_key(&self.figure).is_none() {
+            return Err(format!("unknown figure `{}`", self.figure));
+        }
+        Ok(())
+    }
+}
+
+/// Both vehicles.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicles {
+    /// The car (`kind` = "car").
+    #[serde(with = "vehicle_serde")]
+    pub car: Vehicle,
+    /// The truck (`kind` = "truck").
+    #[serde(with = "vehicle_serde")]
+    pub truck: Vehicle,
+}
+
+/// A whole design: what a link or a saved file reproduces.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Design {
+    /// Format version ([`VERSION`]).
+    pub version: u32,
+    /// The hump being designed (SI units, see `Profile`).
+    pub profile: Profile,
+    /// The vehicles.
+    pub vehicles: Vehicles,
+    /// View settings.
+    #[serde(default)]
+    pub settings: Settings,
+    /// Designs pinned as references on the charts.
+    #[serde(default)]
+    pub pinned: Vec<Profile>,
+}
+
+mod vehicle_serde {
+    use super::*;
+
+    pub fn serialize<S: Serializer>(v: &Vehicle, s: S) -> Result<S::Ok, S::Error> {
+        v.to_value().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vehicle, D::Error> {
+        let value = serde_json::Value::deserialize(d)?;
+        Vehicle::from_value(&value).map_err(serde::de::Error::custom)
+    }
+}
+
+impl Default for Design {
+    /// The paper's Case III hump with the preset car and truck.
+    fn default() -> Self {
+        Design {
+            version: VERSION,
+            profile: preset("case3").unwrap_or(Profile::Fourier {
+                coefficients_m: vec![0.0691, 0.0031, 0.0008, 0.0023, -0.0002],
+                length_m: 5.99,
+            }),
+            vehicles: Vehicles {
+                car: Vehicle::Car(HalfCar::default()),
+                truck: Vehicle::Truck(HalfTruck::default()),
+            },
+            settings: Settings::default(),
+            pinned: Vec::new(),
+        }
+    }
+}
+
+impl Design {
+    /// Checks everything a design read from outside could get wrong.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.version != VERSION {
+            return Err(format!(
+                "design format version {} is not supported (this page reads {VERSION})",
+                self.version
+            ));
+        }
+        self.profile.validate().map_err(|e| format!("profile: {e}"))?;
+        if self.vehicles.car.kind() != "car" {
+            return Err("vehicles.car must have kind \"car\"".into());
+        }
+        if self.vehicles.truck.kind() != "truck" {
+            return Err("vehicles.truck must have kind \"truck\"".into());
+        }
+        for (i, p) in self.pinned.iter().enumerate() {
+            p.validate().map_err(|e| format!("pinned design {}: {e}", i + 1))?;
+        }
+        self.settings.validate()
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Reads and validates a design from JSON.
+    pub fn from_json(text: &str) -> Result<Design, String> {
+        let d: Design = serde_json::from_str(text).map_err(|e| format!("design JSON: {e}"))?;
+        d.validate()?;
+        Ok(d)
+    }
+
+    /// The URL hash that carries this design: `#d=` + base64url(JSON).
+    pub fn to_hash(&self) -> String {
+        let json = serde_json::to_string(self).unwrap_or_default();
+        format!("{HASH_PREFIX}{}", base64url_encode(json.as_bytes()))
+    }
+
+    /// Reads a design from a URL hash made by [`Design::to_hash`]. `Ok(None)` when the hash
+    /// carries no design.
+    pub fn from_hash(hash: &str) -> Result<Option<Design>, String> {
+        let Some(code) = hash.strip_prefix(HASH_PREFIX) else {
+            return Ok(None);
+        };
+        let bytes = base64url_decode(code).map_err(|e| format!("link: {e}"))?;
+        let text = String::from_utf8(bytes).map_err(|_| "link: not UTF-8 text".to_string())?;
+        Design::from_json(&text).map(Some).map_err(|e| format!("link: {e}"))
+    }
+}
+
+const B64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
+
+/// base64url without padding.
+pub fn base64url_encode(data: &[u8]) -> String {
+    let mut out = String::with_capacity(data.len().div_ceil(3) * 4);
+    for chunk in data.chunks(3) {
+        let b = [
+            chunk[0],
+            chunk.get(1).copied().unwrap_or(0),
+            chunk.get(2).copied().unwrap_or(0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        let chars = chunk.len() + 1;
+        for i in 0..chars {
+            out.push(B64[((n >> (18 - 6 * i)) & 63) as usize] as char);
+        }
+    }
+    out
+}
+
+/// Decodes base64url (padding and standard-alphabet `+/` accepted).
+pub fn base64url_decode(text: &str) -> Result<Vec<u8>, String> {
+    let mut out = Vec::with_capacity(text.len() * 3 / 4);
+    let mut acc = 0u32;
+    let mut bits = 0;
+    for (i, c) in text.trim_end_matches('=').bytes().enumerate() {
+        let v = match c {
+            b'A'..=b'Z' => c - b'A',
+            b'a'..=b'z' => c - b'a' + 26,
+            b'0'..=b'9' => c - b'0' + 52,
+            b'-' | b'+' => 62,
+            b'_' | b'/' => 63,
+            _ => {
+                return Err(format!(
+                    "character {} ({:?}) is not base64url",
+                    i + 1,
+                    c as char
+                ))
+            }
+        };
+        acc = (acc << 6) | u32::from(v);
+        bits += 6;
+        if bits >= 8 {
+            bits -= 8;
+            out.push(((acc >> bits) & 0xff) as u8);
+        }
+    }
+    if bits >= 6 {
+        return Err("truncated base64url".into());
+    }
+    Ok(out)
+}
