@@ -920,7 +920,7 @@ pub fn draw_side_view<DB: DrawingBackend>(
     // Cab (truck) and seat, at their own displacements from equilibrium (absolute, like z_b).
     let (seat_xi, seat_static) = if let Some((e, c1, c2, s)) = g.cab {
         let (zc, thc) = (q(g.dof[5]), q(g.dof[6]));
-        let cab_base = g.h_gc + body_h + 0.08;
+        let cab_base = g.h_gc + body_h + 0.03;
         let cab: Vec<(f64, f64)> = [
             (-c2 - 0.3, 0.0),
             (c1 + 0.4, 0.0),

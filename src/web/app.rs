@@ -8,7 +8,9 @@ use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{Element, HtmlCanvasElement, HtmlInputElement, HtmlSelectElement, HtmlTextAreaElement};
+use web_sys::{
+    Element, HtmlCanvasElement, HtmlInputElement, HtmlSelectElement, HtmlTextAreaElement,
+};
 
 use super::dom::{self, by_id, set_hidden, set_input, set_text};
 use super::state::{Design, STORAGE_KEY};
@@ -134,7 +136,10 @@ fn initial_design() -> (Design, String) {
         match Design::from_json(&text) {
             Ok(d) => return (d, note),
             Err(e) => {
-                let _ = write!(note, " The saved design could not be read ({e}); starting from the default.");
+                let _ = write!(
+                    note,
+                    " The saved design could not be read ({e}); starting from the default."
+                );
             }
         }
     }
@@ -222,7 +227,9 @@ fn wire() {
     // Profile drag.
     if let Some(c) = by_id::<web_sys::EventTarget>("profile-chart") {
         dom::listen(&c, "pointerdown", |e| {
-            let Ok(pe) = e.dyn_into::<web_sys::PointerEvent>() else { return };
+            let Ok(pe) = e.dyn_into::<web_sys::PointerEvent>() else {
+                return;
+            };
             if let Some(t) = pe.target().and_then(|t| t.dyn_into::<Element>().ok()) {
                 let _ = t.set_pointer_capture(pe.pointer_id());
             }
@@ -233,7 +240,9 @@ fn wire() {
             });
         });
         dom::listen(&c, "pointermove", |e| {
-            let Ok(pe) = e.dyn_into::<web_sys::PointerEvent>() else { return };
+            let Ok(pe) = e.dyn_into::<web_sys::PointerEvent>() else {
+                return;
+            };
             with_app(|app| {
                 if app.dragging {
                     app.drag_to(&pe);
@@ -293,7 +302,13 @@ fn wire() {
     }
     // Keep and share.
     dom::listen_id("export-json", "click", |_| {
-        with_app(|app| report(dom::download_text("hump-design.json", "application/json", &app.design.to_json())));
+        with_app(|app| {
+            report(dom::download_text(
+                "hump-design.json",
+                "application/json",
+                &app.design.to_json(),
+            ))
+        });
     });
     dom::listen_id("import-json", "change", |e| {
         upload(e, |text| {
@@ -302,15 +317,29 @@ fn wire() {
                     app.replace_design(d);
                     message("Design imported.");
                 }
-                Err(err) => message(&format!("Import failed, the design on screen is unchanged: {err}")),
+                Err(err) => message(&format!(
+                    "Import failed, the design on screen is unchanged: {err}"
+                )),
             });
         });
     });
     dom::listen_id("export-sweep", "click", |_| {
-        with_app(|app| report(dom::download_text("hump-sweep.csv", "text/csv", &app.sweep_csv())));
+        with_app(|app| {
+            report(dom::download_text(
+                "hump-sweep.csv",
+                "text/csv",
+                &app.sweep_csv(),
+            ))
+        });
     });
     dom::listen_id("export-history", "click", |_| {
-        with_app(|app| report(dom::download_text("hump-crossing.csv", "text/csv", &app.history_csv())));
+        with_app(|app| {
+            report(dom::download_text(
+                "hump-crossing.csv",
+                "text/csv",
+                &app.history_csv(),
+            ))
+        });
     });
     for (button, canvas) in [
         ("png-profile", "profile-chart"),
@@ -342,7 +371,10 @@ fn wire() {
 
 fn report(r: Result<(), JsValue>) {
     if let Err(e) = r {
-        message(&format!("Export failed: {}", e.as_string().unwrap_or_else(|| format!("{e:?}"))));
+        message(&format!(
+            "Export failed: {}",
+            e.as_string().unwrap_or_else(|| format!("{e:?}"))
+        ));
     }
 }
 
@@ -355,10 +387,15 @@ fn target_id(e: &web_sys::Event) -> Option<String> {
 
 /// Reads the file chosen in the event's file input as text and hands it to `f`.
 fn upload(e: web_sys::Event, f: impl FnOnce(String) + 'static) {
-    let Some(input) = e.target().and_then(|t| t.dyn_into::<HtmlInputElement>().ok()) else {
+    let Some(input) = e
+        .target()
+        .and_then(|t| t.dyn_into::<HtmlInputElement>().ok())
+    else {
         return;
     };
-    let Some(file) = input.files().and_then(|l| l.get(0)) else { return };
+    let Some(file) = input.files().and_then(|l| l.get(0)) else {
+        return;
+    };
     input.set_value("");
     wasm_bindgen_futures::spawn_local(async move {
         match wasm_bindgen_futures::JsFuture::from(file.text()).await {
@@ -413,15 +450,32 @@ pub fn render_chart_into(canvas_id: &str, profile: &Profile) -> Result<(), JsVal
         let v = Vehicle::preset(name).map_err(|e| e.to_string())?;
         let ev = Evaluator::new(&v).map_err(|e| e.to_string())?;
         let s = ev.sweep(profile, &speeds).map_err(|e| e.to_string())?;
-        lifts.push(ev.liftoff_speed_from_sweep(profile, &s, 0.05).map_err(|e| e.to_string())?);
+        lifts.push(
+            ev.liftoff_speed_from_sweep(profile, &s, 0.05)
+                .map_err(|e| e.to_string())?,
+        );
         sweeps.push(s);
     }
     let lines = [
-        SweepLine { name: "car", color: chart::CAR, sweep: &sweeps[0], liftoff_kmh: lifts[0], references: vec![] },
-        SweepLine { name: "truck", color: chart::TRUCK, sweep: &sweeps[1], liftoff_kmh: lifts[1], references: vec![] },
+        SweepLine {
+            name: "car",
+            color: chart::CAR,
+            sweep: &sweeps[0],
+            liftoff_kmh: lifts[0],
+            references: vec![],
+        },
+        SweepLine {
+            name: "truck",
+            color: chart::TRUCK,
+            sweep: &sweeps[1],
+            liftoff_kmh: lifts[1],
+            references: vec![],
+        },
     ];
     let ch = chart::sweep_chart(Figure::SeatAcc, &lines, None);
-    draw_on(&c, |a| chart::draw_xy(a, &ch)).map(|_| ()).map_err(JsValue::from)
+    draw_on(&c, |a| chart::draw_xy(a, &ch))
+        .map(|_| ())
+        .map_err(JsValue::from)
 }
 
 impl App {
@@ -485,7 +539,10 @@ impl App {
             self.compute_and_draw();
         }
         if self.playing {
-            let dt = self.last_ts.map_or(0.0, |l| (ts - l) / 1000.0).clamp(0.0, 0.1);
+            let dt = self
+                .last_ts
+                .map_or(0.0, |l| (ts - l) / 1000.0)
+                .clamp(0.0, 0.1);
             self.last_ts = Some(ts);
             let rate = dom::select_value("rate")
                 .and_then(|r| r.parse::<f64>().ok())
@@ -495,7 +552,10 @@ impl App {
             if self.anim_t > end {
                 self.anim_t = 0.0;
             }
-            set_input("scrub", &format!("{:.0}", 1000.0 * self.anim_t / end.max(1e-9)));
+            set_input(
+                "scrub",
+                &format!("{:.0}", 1000.0 * self.anim_t / end.max(1e-9)),
+            );
             self.draw_crossing();
             self.schedule();
         }
@@ -513,7 +573,11 @@ impl App {
     fn crossing_end(&self) -> f64 {
         self.crossings
             .as_ref()
-            .map(|c| c.iter().filter_map(|x| x.t.last().copied()).fold(0.0, f64::max))
+            .map(|c| {
+                c.iter()
+                    .filter_map(|x| x.t.last().copied())
+                    .fold(0.0, f64::max)
+            })
             .unwrap_or(1.0)
             .max(1e-3)
     }
@@ -522,7 +586,9 @@ impl App {
 
     fn rebuild_sliders(&mut self) {
         let Some(doc) = dom::document() else { return };
-        let Some(box_) = by_id::<Element>("coeffs") else { return };
+        let Some(box_) = by_id::<Element>("coeffs") else {
+            return;
+        };
         let mut html = String::new();
         for n in 1..=self.terms {
             let _ = write!(
@@ -601,7 +667,11 @@ impl App {
         };
         let (mut a, mut l) = self.slider_values();
         a.resize(self.terms, 0.0);
-        let what = if base == "length" { "L (m)".to_string() } else { format!("{base} (cm)") };
+        let what = if base == "length" {
+            "L (m)".to_string()
+        } else {
+            format!("{base} (cm)")
+        };
         let value = match dom::number(id, &what) {
             Ok(v) => v,
             Err(e) => {
@@ -637,7 +707,11 @@ impl App {
             return;
         }
         dom::mark_invalid(id, false);
-        let other = if is_num { base.to_string() } else { format!("{base}-num") };
+        let other = if is_num {
+            base.to_string()
+        } else {
+            format!("{base}-num")
+        };
         set_input(&other, &fmt_num(value, 2));
         self.design.profile = Profile::Fourier {
             coefficients_m: a.iter().map(|c| c / 100.0).collect(),
@@ -650,17 +724,24 @@ impl App {
     fn after_profile_edit(&mut self) {
         let is_fourier = matches!(self.design.profile, Profile::Fourier { .. });
         set_hidden("nonfourier", is_fourier);
-        let matching = presets().into_iter().find(|p| p.profile == self.design.profile);
+        let matching = presets()
+            .into_iter()
+            .find(|p| p.profile == self.design.profile);
         if let Some(sel) = by_id::<HtmlSelectElement>("preset") {
             sel.set_value(matching.as_ref().map_or("", |p| p.name));
         }
-        set_text("preset-source", &matching.map_or(String::new(), |p| format!("Source: {}", p.source)));
+        set_text(
+            "preset-source",
+            &matching.map_or(String::new(), |p| format!("Source: {}", p.source)),
+        );
         self.changed();
     }
 
     fn on_preset(&mut self) {
         let name = dom::select_value("preset").unwrap_or_default();
-        let Some(p) = presets().into_iter().find(|p| p.name == name) else { return };
+        let Some(p) = presets().into_iter().find(|p| p.name == name) else {
+            return;
+        };
         self.design.profile = p.profile;
         if let Profile::Fourier { coefficients_m, .. } = &self.design.profile {
             self.terms = coefficients_m.len().clamp(1, MAX_TERMS);
@@ -704,7 +785,10 @@ impl App {
     /// Dragging the profile: the smallest change of the coefficients (least norm) that puts
     /// the curve through the pointer at its x.
     fn drag_to(&mut self, pe: &web_sys::PointerEvent) {
-        let (Some(frame), Some(c)) = (self.profile_frame, by_id::<HtmlCanvasElement>("profile-chart")) else {
+        let (Some(frame), Some(c)) = (
+            self.profile_frame,
+            by_id::<HtmlCanvasElement>("profile-chart"),
+        ) else {
             return;
         };
         let sx = f64::from(c.width()) / f64::from(c.client_width().max(1));
@@ -821,8 +905,12 @@ impl App {
                 refs.push((format!("pin {}", i + 1), pin.clone()));
             }
             for (label, prof) in refs {
-                let a = self.ev[0].sweep(&prof, &speeds).map_err(|e| e.to_string())?;
-                let b = self.ev[1].sweep(&prof, &speeds).map_err(|e| e.to_string())?;
+                let a = self.ev[0]
+                    .sweep(&prof, &speeds)
+                    .map_err(|e| e.to_string())?;
+                let b = self.ev[1]
+                    .sweep(&prof, &speeds)
+                    .map_err(|e| e.to_string())?;
                 self.ref_sweeps.push((label, [a, b]));
             }
         }
@@ -860,10 +948,18 @@ impl App {
         set_text("stat-length", &format!("{:.2} m", st.length_m));
         set_text(
             "stat-slope",
-            &format!("{:.1} % (1:{:.0})", 100.0 * st.max_slope, 1.0 / st.max_slope.max(1e-9)),
+            &format!(
+                "{:.1} % (1:{:.0})",
+                100.0 * st.max_slope,
+                1.0 / st.max_slope.max(1e-9)
+            ),
         );
         let dip = match st.dip_at_m {
-            Some(x) => format!("⚠ {:.2} cm at x = {:.2} m — dips below the road", 100.0 * st.max_dip_m, x),
+            Some(x) => format!(
+                "⚠ {:.2} cm at x = {:.2} m — dips below the road",
+                100.0 * st.max_dip_m,
+                x
+            ),
             None => "none".into(),
         };
         set_text("stat-dip", &dip);
@@ -925,8 +1021,16 @@ impl App {
             if let Profile::Sampled { x_m, h_m } = &g.measured {
                 ov.measured = Some((x_m.clone(), h_m.clone()));
             }
-            ov.fits.push(("polynomial fit".into(), g.poly.profile.clone(), chart::MEASURED));
-            ov.fits.push(("Fourier fit".into(), g.fourier.profile.clone(), RGBColor(0x8a, 0x2a, 0xa0)));
+            ov.fits.push((
+                "polynomial fit".into(),
+                g.poly.profile.clone(),
+                chart::MEASURED,
+            ));
+            ov.fits.push((
+                "Fourier fit".into(),
+                g.fourier.profile.clone(),
+                RGBColor(0x8a, 0x2a, 0xa0),
+            ));
         }
         let ch = chart::profile_chart(&self.design.profile, &ov);
         let c = canvas("profile-chart", 0.5, 240).ok_or("no profile chart")?;
@@ -935,7 +1039,9 @@ impl App {
     }
 
     fn draw_sweep(&self) -> Result<(), String> {
-        let Some(sw) = &self.sweeps else { return Ok(()) };
+        let Some(sw) = &self.sweeps else {
+            return Ok(());
+        };
         let figure = Figure::from_key(&self.design.settings.figure).unwrap_or(Figure::SeatAcc);
         let lines: Vec<SweepLine<'_>> = (0..2)
             .map(|k| SweepLine {
@@ -979,7 +1085,7 @@ impl App {
         let t = self.anim_t;
         set_text("time-readout", &format!("{t:.2} s"));
         let v = self.design.settings.crossing_kmh;
-        if let Some(c) = canvas("animation", 0.5, 380) {
+        if let Some(c) = canvas("animation", 0.4, 360) {
             let r = draw_on(&c, |area| {
                 let halves = area.split_evenly((2, 1));
                 for (k, half) in halves.iter().enumerate() {
@@ -1002,7 +1108,11 @@ impl App {
                         exaggeration: self.design.settings.exaggeration,
                         vertical_scale: 4.0,
                         x_range: chart::side_range(&self.design.profile, wb),
-                        caption: format!("{} at {v} km/h, t = {:.2} s", NAMES[k], c.t.get(i).copied().unwrap_or(0.0)),
+                        caption: format!(
+                            "{} at {v} km/h, t = {:.2} s",
+                            NAMES[k],
+                            c.t.get(i).copied().unwrap_or(0.0)
+                        ),
                     };
                     chart::draw_side_view(half, &view)?;
                 }
@@ -1015,7 +1125,11 @@ impl App {
         if let Some(c) = canvas("history-chart", 0.62, 480) {
             let wide = c.width() >= 700;
             let r = draw_on(&c, |area| {
-                let cells = if wide { area.split_evenly((3, 2)) } else { area.split_evenly((6, 1)) };
+                let cells = if wide {
+                    area.split_evenly((3, 2))
+                } else {
+                    area.split_evenly((6, 1))
+                };
                 let kinds = [History::SeatAcc, History::TireLoads, History::Gap];
                 for (row, what) in kinds.iter().enumerate() {
                     for k in 0..2 {
@@ -1036,7 +1150,9 @@ impl App {
     // ---------- gauge ----------
 
     fn on_gauge_apply(&mut self) {
-        let text = by_id::<HtmlTextAreaElement>("gauge-text").map(|t| t.value()).unwrap_or_default();
+        let text = by_id::<HtmlTextAreaElement>("gauge-text")
+            .map(|t| t.value())
+            .unwrap_or_default();
         let unit: LengthUnit = dom::select_value("gauge-unit")
             .and_then(|u| u.parse().ok())
             .unwrap_or(LengthUnit::Cm);
@@ -1060,7 +1176,12 @@ impl App {
             let terms = fit::DEFAULT_TERMS.min(x_m.len().saturating_sub(1)).max(1);
             let poly = fit::polynomial(x_m, h_m, degree).map_err(|e| e.to_string())?;
             let fourier = fit::fourier(x_m, h_m, terms).map_err(|e| e.to_string())?;
-            Ok(GaugeFit { readings, measured, poly, fourier })
+            Ok(GaugeFit {
+                readings,
+                measured,
+                poly,
+                fourier,
+            })
         })();
         match r {
             Ok(g) => {
@@ -1091,14 +1212,18 @@ impl App {
             }
             Err(e) => {
                 dom::mark_invalid("gauge-text", true);
-                message(&format!("Gauge readings not used — {e}. The design on screen is unchanged."));
+                message(&format!(
+                    "Gauge readings not used — {e}. The design on screen is unchanged."
+                ));
             }
         }
     }
 
     fn draw_gauge(&self) {
         let Some(g) = &self.gauge else { return };
-        let Profile::Sampled { x_m, .. } = &g.measured else { return };
+        let Profile::Sampled { x_m, .. } = &g.measured else {
+            return;
+        };
         let ch = chart::XyChart {
             title: "Residuals of the fits (measured − fit)".into(),
             x_label: "x (m)".into(),
@@ -1132,8 +1257,13 @@ impl App {
         let Some(g) = &self.gauge else { return };
         if fourier {
             let p = g.fourier.profile.clone();
-            if let Profile::Fourier { coefficients_m, length_m } = &p {
-                if *length_m > L_MAX_M || coefficients_m.iter().any(|a| a.abs() * 100.0 > A_MAX_CM) {
+            if let Profile::Fourier {
+                coefficients_m,
+                length_m,
+            } = &p
+            {
+                if *length_m > L_MAX_M || coefficients_m.iter().any(|a| a.abs() * 100.0 > A_MAX_CM)
+                {
                     message("Note: the fitted shape lies outside the slider bounds; the number boxes show its true values.");
                 }
                 self.terms = coefficients_m.len().clamp(1, MAX_TERMS);
@@ -1151,14 +1281,23 @@ impl App {
     fn build_vehicle_editors(&self) {
         for (k, name) in NAMES.iter().enumerate() {
             let v = self.vehicle(k);
-            let Some(box_) = by_id::<Element>(&format!("vehicle-{name}")) else { continue };
+            let Some(box_) = by_id::<Element>(&format!("vehicle-{name}")) else {
+                continue;
+            };
             let mut html = format!(
                 r#"<h3>{}</h3><div class="row"><button id="{name}-reset" type="button">Reset to preset</button><button id="{name}-download" type="button">Download JSON</button><label class="file">Upload JSON <input id="{name}-upload" type="file" accept=".json,application/json"></label></div><p id="{name}-modes" class="note"></p><table class="params"><thead><tr><th>parameter</th><th>value</th><th>unit</th><th>preset and standing</th></tr></thead><tbody>"#,
-                if k == 0 { "Car (5 DOF half car)" } else { "Truck (7 DOF cab-over half truck)" }
+                if k == 0 {
+                    "Car (5 DOF half car)"
+                } else {
+                    "Truck (7 DOF cab-over half truck)"
+                }
             );
             let values = v.to_value();
             for p in v.parameters() {
-                let val = values.get(p.key).and_then(|x| x.as_f64()).unwrap_or(p.default);
+                let val = values
+                    .get(p.key)
+                    .and_then(|x| x.as_f64())
+                    .unwrap_or(p.default);
                 let range = match p.range {
                     Range::Positive => "> 0",
                     Range::NonNegative => "≥ 0",
@@ -1184,7 +1323,11 @@ impl App {
         let text = match self.ev[k].model().modes() {
             Ok(m) => format!(
                 "Undamped natural frequencies: {} Hz.",
-                m.frequencies_hz.iter().map(|f| format!("{f:.2}")).collect::<Vec<_>>().join(", ")
+                m.frequencies_hz
+                    .iter()
+                    .map(|f| format!("{f:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
             Err(e) => e.to_string(),
         };
@@ -1207,7 +1350,9 @@ impl App {
 
     fn on_vehicle_param(&mut self, k: usize, id: &str) {
         let name = NAMES[k];
-        let Some(key) = id.strip_prefix(&format!("{name}-")) else { return };
+        let Some(key) = id.strip_prefix(&format!("{name}-")) else {
+            return;
+        };
         let err_id = format!("{id}-err");
         let r = dom::number(id, key).and_then(|v| {
             let nv = self.vehicle(k).with(key, v).map_err(|e| e.to_string())?;
@@ -1237,24 +1382,32 @@ impl App {
                 self.build_vehicle_editors();
             }
         } else if id == format!("{name}-download") {
-            report(dom::download_text(&format!("{name}.json"), "application/json", &self.vehicle(k).to_json()));
+            report(dom::download_text(
+                &format!("{name}.json"),
+                "application/json",
+                &self.vehicle(k).to_json(),
+            ));
         }
     }
 
     fn load_vehicle(&mut self, k: usize, text: &str) {
         let name = NAMES[k];
-        let r = Vehicle::from_json(text).map_err(|e| e.to_string()).and_then(|v| {
-            if v.kind() != name {
-                return Err(format!("the file holds a {}, not a {name}", v.kind()));
-            }
-            self.set_vehicle(k, v)
-        });
+        let r = Vehicle::from_json(text)
+            .map_err(|e| e.to_string())
+            .and_then(|v| {
+                if v.kind() != name {
+                    return Err(format!("the file holds a {}, not a {name}", v.kind()));
+                }
+                self.set_vehicle(k, v)
+            });
         match r {
             Ok(()) => {
                 self.build_vehicle_editors();
                 message(&format!("{name} loaded."));
             }
-            Err(e) => message(&format!("{name} file not used: {e}. The last good {name} stays in use.")),
+            Err(e) => message(&format!(
+                "{name} file not used: {e}. The last good {name} stays in use."
+            )),
         }
     }
 
@@ -1271,7 +1424,9 @@ impl App {
             Ok(ev) => {
                 self.ev = ev;
                 self.terms = match &d.profile {
-                    Profile::Fourier { coefficients_m, .. } => coefficients_m.len().clamp(1, MAX_TERMS),
+                    Profile::Fourier { coefficients_m, .. } => {
+                        coefficients_m.len().clamp(1, MAX_TERMS)
+                    }
                     _ => 5,
                 };
                 self.design = d;
@@ -1292,7 +1447,10 @@ impl App {
         PERSIST_CB.with(|c| {
             if let Some(cb) = c.borrow().as_ref() {
                 self.persist_timer = w
-                    .set_timeout_with_callback_and_timeout_and_arguments_0(cb.as_ref().unchecked_ref(), 400)
+                    .set_timeout_with_callback_and_timeout_and_arguments_0(
+                        cb.as_ref().unchecked_ref(),
+                        400,
+                    )
                     .ok();
             }
         });
@@ -1305,7 +1463,10 @@ impl App {
             let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&hash));
         }
         if let Ok(Some(s)) = w.local_storage() {
-            let _ = s.set_item(STORAGE_KEY, &serde_json::to_string(&self.design).unwrap_or_default());
+            let _ = s.set_item(
+                STORAGE_KEY,
+                &serde_json::to_string(&self.design).unwrap_or_default(),
+            );
         }
     }
 
@@ -1343,8 +1504,12 @@ impl App {
     }
 
     fn history_csv(&self) -> String {
-        let mut out = String::from("vehicle,t_s,road_front_m,road_rear_m,seat_acc_g,load_front_n,load_rear_n,min_gap_m\n");
-        let Some(cr) = &self.crossings else { return out };
+        let mut out = String::from(
+            "vehicle,t_s,road_front_m,road_rear_m,seat_acc_g,load_front_n,load_rear_n,min_gap_m\n",
+        );
+        let Some(cr) = &self.crossings else {
+            return out;
+        };
         for (k, c) in cr.iter().enumerate() {
             for i in 0..c.t.len() {
                 let _ = writeln!(
@@ -1394,7 +1559,8 @@ pub fn bench_promise(steps: u32) -> js_sys::Promise {
         wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
         for i in 0..steps.max(1) {
             let phase = f64::from(i) / f64::from(steps.max(1));
-            let v = (start + 3.0 * (2.0 * std::f64::consts::PI * phase).sin()).clamp(-A_MAX_CM, A_MAX_CM);
+            let v = (start + 3.0 * (2.0 * std::f64::consts::PI * phase).sin())
+                .clamp(-A_MAX_CM, A_MAX_CM);
             let t0 = dom::now_ms();
             slider.set_value(&format!("{v:.2}"));
             let ev = web_sys::Event::new_with_event_init_dict("input", &{

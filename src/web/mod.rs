@@ -34,14 +34,51 @@ pub fn start() -> Result<(), JsValue> {
         return Err(e);
     }
     expose_bench()?;
-    mark_ready()
+    mark_ready()?;
+    run_bench_from_query();
+    Ok(())
+}
+
+/// `?bench=N` in the URL runs [`hump_bench`] once after start and writes its JSON result into
+/// `<pre id="bench-result">` (for headless runs that cannot call JS).
+fn run_bench_from_query() {
+    let search = dom::window()
+        .and_then(|w| w.location().search().ok())
+        .unwrap_or_default();
+    let Some(n) = search
+        .trim_start_matches('?')
+        .split('&')
+        .find_map(|kv| kv.strip_prefix("bench="))
+        .and_then(|n| n.parse::<u32>().ok())
+    else {
+        return;
+    };
+    wasm_bindgen_futures::spawn_local(async move {
+        let text = match wasm_bindgen_futures::JsFuture::from(bench_promise(n)).await {
+            Ok(v) => js_sys::JSON::stringify(&v)
+                .ok()
+                .and_then(|s| s.as_string())
+                .unwrap_or_default(),
+            Err(e) => format!("bench failed: {e:?}"),
+        };
+        if let Some(doc) = dom::document() {
+            if let (Ok(pre), Some(body)) = (doc.create_element("pre"), doc.body()) {
+                pre.set_id("bench-result");
+                pre.set_text_content(Some(&text));
+                let _ = body.append_child(&pre);
+            }
+        }
+    });
 }
 
 /// Sets `window.humpBench(steps = 60)` for the browser benchmark driver.
 fn expose_bench() -> Result<(), JsValue> {
     let window = dom::window().ok_or("no window")?;
     let f = Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(|n: JsValue| {
-        let steps = n.as_f64().filter(|v| v.is_finite() && *v >= 1.0).unwrap_or(60.0);
+        let steps = n
+            .as_f64()
+            .filter(|v| v.is_finite() && *v >= 1.0)
+            .unwrap_or(60.0);
         bench_promise(steps.min(10_000.0) as u32)
     });
     js_sys::Reflect::set(&window, &JsValue::from_str("humpBench"), f.as_ref())?;

@@ -71,7 +71,10 @@ impl Settings {
         pos("design speed (km/h)", self.design_kmh)?;
         pos("exaggeration", self.exaggeration)?;
         if !(self.desired_g.is_finite() && self.desired_g >= 0.0) {
-            return Err(format!("desired acceleration must be ≥ 0 g (got {})", self.desired_g));
+            return Err(format!(
+                "desired acceleration must be ≥ 0 g (got {})",
+                self.desired_g
+            ));
         }
         if !(self.speed_to_kmh.is_finite()
             && self.speed_to_kmh >= self.speed_from_kmh
@@ -169,7 +172,9 @@ impl Design {
                 self.version
             ));
         }
-        self.profile.validate().map_err(|e| format!("profile: {e}"))?;
+        self.profile
+            .validate()
+            .map_err(|e| format!("profile: {e}"))?;
         if self.vehicles.car.kind() != "car" {
             return Err("vehicles.car must have kind \"car\"".into());
         }
@@ -177,7 +182,8 @@ impl Design {
             return Err("vehicles.truck must have kind \"truck\"".into());
         }
         for (i, p) in self.pinned.iter().enumerate() {
-            p.validate().map_err(|e| format!("pinned design {}: {e}", i + 1))?;
+            p.validate()
+                .map_err(|e| format!("pinned design {}: {e}", i + 1))?;
         }
         self.settings.validate()
     }
@@ -208,7 +214,9 @@ impl Design {
         };
         let bytes = base64url_decode(code).map_err(|e| format!("link: {e}"))?;
         let text = String::from_utf8(bytes).map_err(|_| "link: not UTF-8 text".to_string())?;
-        Design::from_json(&text).map(Some).map_err(|e| format!("link: {e}"))
+        Design::from_json(&text)
+            .map(Some)
+            .map_err(|e| format!("link: {e}"))
     }
 }
 
