@@ -61,9 +61,12 @@ struct App {
     persist_timer: Option<i32>,
 }
 
+/// A persistent JS callback.
+type Callback<A> = RefCell<Option<Closure<dyn FnMut(A)>>>;
+
 thread_local! {
     static APP: RefCell<Option<App>> = const { RefCell::new(None) };
-    static FRAME_CB: RefCell<Option<Closure<dyn FnMut(f64)>>> = const { RefCell::new(None) };
+    static FRAME_CB: Callback<f64> = const { RefCell::new(None) };
     static PERSIST_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
 }
 
@@ -888,9 +891,9 @@ impl App {
             self.ev[0].sweep(p, &speeds).map_err(|e| e.to_string())?,
             self.ev[1].sweep(p, &speeds).map_err(|e| e.to_string())?,
         ];
-        for k in 0..2 {
+        for (k, sweep) in sweeps.iter().enumerate() {
             self.liftoff[k] = self.ev[k]
-                .liftoff_speed_from_sweep(p, &sweeps[k], 0.05)
+                .liftoff_speed_from_sweep(p, sweep, 0.05)
                 .map_err(|e| e.to_string())?;
         }
         self.sweeps = Some(sweeps);
