@@ -202,8 +202,20 @@ impl Evaluator {
 
     /// Every figure at one speed.
     pub fn report(&self, profile: &Profile, speed_kmh: f64) -> Result<CrossingReport> {
-        let ex = self.extremes(profile, speed_kmh, Want::All)?;
+        self.report_with(profile, speed_kmh, Want::All)
+    }
+
+    /// The figures `want` asks for at one speed (those not computed are NaN). The general
+    /// engine computes everything whatever `want` says.
+    pub fn report_with(&self, profile: &Profile, speed_kmh: f64, want: Want) -> Result<CrossingReport> {
+        let ex = self.extremes(profile, speed_kmh, want)?;
         Ok(self.to_report(&ex, speed_kmh))
+    }
+
+    /// A report from a simulated crossing (the same figures [`Evaluator::report`] gives, from
+    /// the general engine's histories).
+    pub fn report_of(&self, crossing: &Crossing) -> CrossingReport {
+        self.to_report(&crossing.extremes(), ms_to_kmh(crossing.speed_ms))
     }
 
     /// Peak seat acceleration (m/s²) and smallest tire loads (N) only: the optimizer's fast

@@ -48,6 +48,8 @@ pub enum Want {
     Seat,
     /// Seat acceleration and tire loads (the optimizer with lift-off constraints).
     SeatAndLoads,
+    /// Every probe but no underbody gap (cheaper when clearance is not shown).
+    NoGap,
     /// Every probe and the underbody gap.
     All,
 }
@@ -294,7 +296,7 @@ impl Modal {
         }
         let nr = om.len();
         let probes: &[usize] = match want {
-            Want::All => &[0, 1, 2, 3, 4, 5, 6, 7, 8],
+            Want::All | Want::NoGap => &[0, 1, 2, 3, 4, 5, 6, 7, 8],
             Want::SeatAndLoads => &[probe::SEAT_ACC, probe::LOAD_FRONT, probe::LOAD_REAR],
             Want::Seat => &[probe::SEAT_ACC],
         };
