@@ -1,0 +1,228 @@
+//! Browser benchmark of the release bundle: prints figures, asserts nothing.
+//!
+//! - Latency from an `input` event on `a1` until every view is repainted, p50/p95 over a
+//!   scripted drag of a1 ([`STEPS`] steps). With the page's bench hook (`window.humpBench`)
+//!   the page measures itself and its figures are printed; either way the drag is also timed
+//!   from the driver: each step measured in the page with `performance.now()` from just before
+//!   dispatching the event until the second `requestAnimationFrame` callback after it (the
+//!   frame that shows the result has been produced), from a1's minimum to its maximum. The
+//!   floor of that method, two frames with no event, is printed too.
+//! - The bundle size: raw and gzip (level 9) bytes of `dist/*.wasm` and `dist/*.js`.
+//!
+//! Runs only when `HUMP_E2E_DIST` names the built bundle (`scripts/bench.sh` sets it):
+//!
+//! ```text
+//! trunk build --release --offline && HUMP_E2E_DIST=dist cargo bench --bench page
+//! ```
+
+#[path = "../tests/e2e/support.rs"]
+mod support;
+
+use std::fs;
+use std::io::Write;
+use std::path::Path;
+
+use flate2::write::GzEncoder;
+use flate2::Compression;
+use serde_json::{json, Value};
+
+use support::{Browser, Step};
+
+/// Steps of the scripted a1 drag.
+const STEPS: usize = 60;
+
+fn main() {
+    let dist = match support::dist_dir() {
+        Ok(Some(dist)) => dist,
+        Ok(None) => {
+            println!(
+                "page bench: SKIPPED: set {}=dist (after `trunk build --release --offline`); \
+                 scripts/bench.sh does",
+                support::DIST_ENV
+            );
+            return;
+        }
+        Err(error) => {
+            eprintln!("page bench: {error}");
+            std::process::exit(1);
+        }
+    };
+    println!("page bench: bundle {}", dist.display());
+    if let Err(error) = bundle_size(&dist) {
+        eprintln!("page bench: bundle size: {error}");
+        std::process::exit(1);
+    }
+    let result = support::runtime().block_on(async {
+        let browser = Browser::start(&dist).await?;
+        let result = drag(&browser).await;
+        browser.close().await;
+        result
+    });
+    if let Err(error) = result {
+        eprintln!("page bench: {error}");
+        std::process::exit(1);
+    }
+}
+
+/// Prints raw and gzip sizes of the bundle's wasm and JS files.
+fn bundle_size(dist: &Path) -> Step {
+    let mut files: Vec<_> = fs::read_dir(dist)
+        .map_err(|e| format!("{}: {e}", dist.display()))?
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.is_file() && matches!(p.extension().and_then(|e| e.to_str()), Some("wasm" | "js"))
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(format!("no .wasm or .js files in {}", dist.display()));
+    }
+    let (mut raw_total, mut gz_total) = (0, 0);
+    println!("bundle (gzip level 9):");
+    for file in &files {
+        let bytes = fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
+        let mut gz = GzEncoder::new(Vec::new(), Compression::best());
+        gz.write_all(&bytes).map_err(|e| e.to_string())?;
+        let gz = gz.finish().map_err(|e| e.to_string())?.len();
+        raw_total += bytes.len();
+        gz_total += gz;
+        let name = file.file_name().unwrap_or_default().to_string_lossy();
+        println!("  {name:<40} {:>9} B raw {:>9} B gzip", bytes.len(), gz);
+    }
+    println!(
+        "  {:<40} {raw_total:>9} B raw {gz_total:>9} B gzip ({:.1} KiB)",
+        "total wasm + js",
+        gz_total as f64 / 1024.0
+    );
+    Ok(())
+}
+
+/// Opens the page and times the drag, through the page's hook when it has one.
+async fn drag(browser: &Browser) -> Step {
+    browser.open().await?;
+    let hook = browser
+        .js(
+            "look for the bench hook",
+            "return typeof window.humpBench === 'function';",
+            vec![],
+        )
+        .await?;
+    if hook == json!(true) {
+        println!("input -> all views repainted: window.humpBench({STEPS}) (the page's hook)");
+        let result = browser
+            .js_async(
+                "window.humpBench",
+                "const [steps, done] = arguments;\
+                 Promise.resolve(window.humpBench(steps))\
+                   .then(r => done({ ok: r }), e => done({ error: String(e) }));",
+                vec![json!(STEPS)],
+            )
+            .await?;
+        if let Some(error) = result.get("error") {
+            return Err(format!("window.humpBench failed: {error}"));
+        }
+        let result = result.get("ok").cloned().unwrap_or(Value::Null);
+        report_hook(&result);
+    } else {
+        println!("input -> all views repainted: the page has no window.humpBench");
+    }
+    // Measured from outside as well, so that the figure does not rest on the page's own
+    // bookkeeping.
+    println!(
+        "input -> two frames later, timed by the driver ({STEPS}-step drag of a1, \
+         performance.now() around the input event and two animation frames):"
+    );
+    let range = browser
+        .js(
+            "read a1",
+            "const el = document.getElementById('a1');\
+             return el ? [Number(el.min || 0), Number(el.max || 100)] : null;",
+            vec![],
+        )
+        .await?;
+    let (min, max) = match range.as_array().map(|a| a.as_slice()) {
+        Some([min, max]) => (min.as_f64().unwrap_or(0.0), max.as_f64().unwrap_or(100.0)),
+        _ => return Err("#a1 is missing".into()),
+    };
+    let mut floor = Vec::new();
+    for _ in 0..20 {
+        floor.push(time_step(browser, None).await?.1);
+    }
+    // One warm-up step, then the drag.
+    time_step(browser, Some(min)).await?;
+    let (mut handler, mut repaint) = (Vec::new(), Vec::new());
+    for i in 0..STEPS {
+        let value = min + (max - min) * i as f64 / (STEPS - 1) as f64;
+        let (h, r) = time_step(browser, Some(value)).await?;
+        handler.push(h);
+        repaint.push(r);
+    }
+    print_stats("input handler (synchronous)", &mut handler);
+    print_stats("input -> second frame after it", &mut repaint);
+    print_stats("floor: two frames, no input", &mut floor);
+    Ok(())
+}
+
+/// One step: sets a1 to `value` and dispatches `input` (or, with `None`, nothing), then
+/// returns (ms in the synchronous handler, ms until the second animation frame).
+async fn time_step(browser: &Browser, value: Option<f64>) -> Step<(f64, f64)> {
+    let r = browser
+        .js_async(
+            "time one input event",
+            "const [value, done] = arguments;\
+             const el = document.getElementById('a1');\
+             const t0 = performance.now();\
+             if (value !== null) {\
+               el.value = String(value);\
+               el.dispatchEvent(new Event('input', { bubbles: true }));\
+             }\
+             const t1 = performance.now();\
+             requestAnimationFrame(() => requestAnimationFrame(() =>\
+               done([t1 - t0, performance.now() - t0])));",
+            vec![value.map_or(Value::Null, |v| json!(v))],
+        )
+        .await?;
+    match r.as_array().map(|a| a.as_slice()) {
+        Some([h, t]) => Ok((
+            h.as_f64().unwrap_or(f64::NAN),
+            t.as_f64().unwrap_or(f64::NAN),
+        )),
+        _ => Err(format!("unexpected timing result {r}")),
+    }
+}
+
+/// Prints what the page's hook returned: `{steps, p50_ms, p95_ms, ...}` field by field, a list
+/// of milliseconds summarised, anything else as it came.
+fn report_hook(result: &Value) {
+    if let Some(fields) = result.as_object().filter(|o| o.contains_key("p50_ms")) {
+        for (key, value) in fields {
+            match value.as_f64() {
+                Some(x) => println!("  {key:<34} {x:>9.2}"),
+                None => println!("  {key:<34} {value}"),
+            }
+        }
+        return;
+    }
+    match result.as_array() {
+        Some(list) if !list.is_empty() && list.iter().all(Value::is_number) => {
+            let mut ms: Vec<f64> = list.iter().filter_map(Value::as_f64).collect();
+            print_stats("input -> all views repainted (hook)", &mut ms);
+        }
+        _ => println!("  hook result: {result}"),
+    }
+}
+
+fn print_stats(label: &str, ms: &mut [f64]) {
+    ms.sort_by(f64::total_cmp);
+    let pct = |p: f64| ms[((ms.len() - 1) as f64 * p).round() as usize];
+    let mean = ms.iter().sum::<f64>() / ms.len() as f64;
+    println!(
+        "  {label:<34} n={:<3} p50 {:>7.2} ms  p95 {:>7.2} ms  min {:>7.2}  max {:>7.2}  mean {:>7.2}",
+        ms.len(),
+        pct(0.5),
+        pct(0.95),
+        ms[0],
+        ms[ms.len() - 1],
+        mean
+    );
+}

@@ -1,0 +1,752 @@
+//! The checks, in order, against the page's promised hooks:
+//!
+//! | hook | kind |
+//! | --- | --- |
+//! | `a1`…`a5` (cm), `length` (m) | `<input type=range>` |
+//! | `preset` | `<select>` whose option values are the core preset names |
+//! | `gauge-text`, `gauge-apply` | `<textarea>` and a button |
+//! | `speed` (km/h) | `<input type=number>` |
+//! | `profile-chart`, `sweep-chart`, `animation` | `<canvas>` |
+//! | `liftoff-car`, `liftoff-truck` | text: lift-off speed in km/h, or `none` |
+//! | `message` | where errors appear |
+//! | `<body data-ready="true">` | the module started |
+//!
+//! Each check is recorded on its own and the run goes on after a failure (only a page that
+//! never becomes ready stops it), so one run names every failing check. Charts are compared by
+//! `canvas.toDataURL()`.
+
+use std::path::Path;
+use std::time::Duration;
+
+use serde_json::{json, Value};
+
+use crate::say;
+use crate::support::{Browser, Step, MAX_WAIT};
+
+/// The range inputs of the design.
+const RANGES: [&str; 6] = ["a1", "a2", "a3", "a4", "a5", "length"];
+
+/// The core's preset names (`hump::profile::presets`), the `preset` select's option values.
+const PRESETS: [&str; 10] = [
+    "standard",
+    "case1",
+    "case2",
+    "case3",
+    "round-top",
+    "watts",
+    "seminole",
+    "speed-table",
+    "short-bump",
+    "parabolic",
+];
+
+/// Runs every check; returns one line per failed check (empty: all passed).
+pub async fn run(dist: &Path) -> Vec<String> {
+    let browser = match Browser::start(dist).await {
+        Ok(browser) => browser,
+        Err(error) => return vec![format!("start: {error}")],
+    };
+    let mut run = Run {
+        browser: &browser,
+        failures: Vec::new(),
+    };
+    run.all().await;
+    let failures = run.failures;
+    browser.close().await;
+    failures
+}
+
+struct Run<'a> {
+    browser: &'a Browser,
+    failures: Vec<String>,
+}
+
+impl Run<'_> {
+    async fn all(&mut self) {
+        let ready = self.browser.open().await;
+        let ready_ok = ready.is_ok();
+        self.record("page loads and sets body[data-ready=true]", ready)
+            .await;
+        if !ready_ok {
+            say(&format!(
+                "e2e: the other checks need a ready page: not run. chromedriver log:\n{}",
+                self.browser.driver_log()
+            ));
+            return;
+        }
+        self.shot("01-ready").await;
+        let hooks = self.hooks().await;
+        self.record("the promised hooks exist", hooks).await;
+        let options = self.preset_options().await;
+        self.record("preset options are the core preset names", options)
+            .await;
+        let liftoff = self.liftoff_format().await;
+        self.record("liftoff-car/-truck read as a number or `none`", liftoff)
+            .await;
+        let a1 = self.a1_moves_views().await;
+        self.record(
+            "moving a1 changes the lift-off speeds and the sweep chart",
+            a1,
+        )
+        .await;
+        let preset = self.preset_changes_views().await;
+        self.record(
+            "picking a preset changes the lift-off speeds and the profile chart",
+            preset,
+        )
+        .await;
+        let gauge = self.gauge_fit_shown().await;
+        self.record(
+            "gauge readings + gauge-apply: fit drawn, no error in #message",
+            gauge,
+        )
+        .await;
+        let garbage = self.garbage_rejected().await;
+        self.record(
+            "garbage readings: error in #message, design and lift-off unchanged",
+            garbage,
+        )
+        .await;
+        let reload = self.reload_restores().await;
+        self.record("a reload restores the design", reload).await;
+        self.shot("99-final").await;
+    }
+
+    /// Prints the outcome; a failure is kept, with a screenshot named after the check.
+    async fn record(&mut self, check: &str, result: Step) {
+        match result {
+            Ok(()) => say(&format!("e2e: ok    {check}")),
+            Err(error) => {
+                say(&format!("e2e: FAIL  {check}: {error}"));
+                let n = self.failures.len() + 1;
+                self.shot(&format!("fail-{n}")).await;
+                self.failures.push(format!("- {check}: {error}"));
+            }
+        }
+    }
+
+    async fn shot(&self, name: &str) {
+        match self.browser.screenshot(name).await {
+            Ok(path) => say(&format!("e2e:       screenshot {}", path.display())),
+            Err(error) => say(&format!("e2e:       no screenshot: {error}")),
+        }
+    }
+
+    // --- the checks ----------------------------------------------------------------------
+
+    async fn hooks(&self) -> Step {
+        let problems = self
+            .browser
+            .js(
+                "check the hooks",
+                r#"
+                const want = arguments[0];
+                const problems = [];
+                for (const [id, kind] of want) {
+                    const el = document.getElementById(id);
+                    if (!el) { problems.push('#' + id + ' is missing'); continue; }
+                    const tag = el.tagName.toLowerCase();
+                    const got = tag === 'input' ? 'input[type=' + el.type + ']' : tag;
+                    if (kind !== '*' && got !== kind) {
+                        problems.push('#' + id + ' is ' + got + ', expected ' + kind);
+                    }
+                }
+                return problems;
+                "#,
+                vec![json!([
+                    ["a1", "input[type=range]"],
+                    ["a2", "input[type=range]"],
+                    ["a3", "input[type=range]"],
+                    ["a4", "input[type=range]"],
+                    ["a5", "input[type=range]"],
+                    ["length", "input[type=range]"],
+                    ["preset", "select"],
+                    ["gauge-text", "textarea"],
+                    ["gauge-apply", "*"],
+                    ["speed", "input[type=number]"],
+                    ["profile-chart", "canvas"],
+                    ["sweep-chart", "canvas"],
+                    ["animation", "canvas"],
+                    ["liftoff-car", "*"],
+                    ["liftoff-truck", "*"],
+                    ["message", "*"],
+                ])],
+            )
+            .await?;
+        none_or_list(&problems)
+    }
+
+    async fn preset_options(&self) -> Step {
+        let values = self
+            .browser
+            .js(
+                "read the preset options",
+                "const el = document.getElementById('preset');\
+                 return el ? Array.from(el.options, o => o.value) : null;",
+                vec![],
+            )
+            .await?;
+        let Some(values) = values.as_array() else {
+            return Err("#preset is missing".into());
+        };
+        let values: Vec<&str> = values.iter().filter_map(Value::as_str).collect();
+        let missing: Vec<&str> = PRESETS
+            .iter()
+            .copied()
+            .filter(|p| !values.contains(p))
+            .collect();
+        if missing.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "missing option values {missing:?} (the select has {values:?})"
+            ))
+        }
+    }
+
+    async fn liftoff_format(&self) -> Step {
+        self.wait_liftoff_shown().await?;
+        let (car, truck) = self.liftoff().await?;
+        let mut problems = Vec::new();
+        for (id, text) in [("liftoff-car", &car), ("liftoff-truck", &truck)] {
+            if !liftoff_text_ok(text) {
+                problems.push(format!(
+                    "#{id} reads {text:?}, expected a positive number (km/h) or `none`"
+                ));
+            }
+        }
+        say(&format!(
+            "e2e:       lift-off: car {car:?}, truck {truck:?}"
+        ));
+        join(problems)
+    }
+
+    async fn a1_moves_views(&self) -> Step {
+        self.wait_liftoff_shown().await?;
+        self.settle().await?;
+        let range = self.range("a1").await?;
+        let target = if range.value < range.max {
+            range.max
+        } else {
+            range.min
+        };
+        let liftoff_before = self.liftoff().await?;
+        let sweep_before = self.canvas("sweep-chart").await?;
+        let set = self.set_value("a1", &fmt_num(target), &["input"]).await?;
+        say(&format!(
+            "e2e:       a1 {} -> {set} cm (range {}..{})",
+            range.value, range.min, range.max
+        ));
+        let mut problems = Vec::new();
+        if let Err(e) = self.wait_canvas_changed("sweep-chart", &sweep_before).await {
+            problems.push(e);
+        }
+        if let Err(e) = self.wait_liftoff_changed(&liftoff_before).await {
+            problems.push(e);
+        }
+        join(problems)
+    }
+
+    async fn preset_changes_views(&self) -> Step {
+        self.settle().await?;
+        let current = self.value("preset").await?;
+        let options = self
+            .browser
+            .js(
+                "read the preset options",
+                "const el = document.getElementById('preset');\
+                 return el ? Array.from(el.options, o => o.value) : [];",
+                vec![],
+            )
+            .await?;
+        let options: Vec<String> = options
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|v| v.as_str().map(str::to_owned))
+                    .collect()
+            })
+            .unwrap_or_default();
+        // A speed table is as different from the default sinusoid-like designs as any.
+        let target = ["speed-table", "watts", "case1"]
+            .into_iter()
+            .find(|p| *p != current && options.iter().any(|o| o == p))
+            .ok_or_else(|| format!("no preset to pick (options {options:?})"))?;
+        let liftoff_before = self.liftoff().await?;
+        let profile_before = self.canvas("profile-chart").await?;
+        let set = self
+            .set_value("preset", target, &["input", "change"])
+            .await?;
+        if set != target {
+            return Err(format!(
+                "#preset did not take the value {target:?} ({set:?})"
+            ));
+        }
+        say(&format!("e2e:       preset {current:?} -> {target:?}"));
+        let mut problems = Vec::new();
+        if let Err(e) = self
+            .wait_canvas_changed("profile-chart", &profile_before)
+            .await
+        {
+            problems.push(e);
+        }
+        if let Err(e) = self.wait_liftoff_changed(&liftoff_before).await {
+            problems.push(e);
+        }
+        join(problems)
+    }
+
+    async fn gauge_fit_shown(&self) -> Step {
+        self.settle().await?;
+        let profile_before = self.canvas("profile-chart").await?;
+        let a1_before = self.value("a1").await?;
+        self.set_value("gauge-text", &gauge_readings_text(), &["input"])
+            .await?;
+        self.click("gauge-apply").await?;
+        let mut problems = Vec::new();
+        if let Err(e) = self
+            .wait_canvas_changed("profile-chart", &profile_before)
+            .await
+        {
+            problems.push(e);
+        }
+        self.settle().await?;
+        let message = self.text("message").await?;
+        if looks_like_error(&message) {
+            problems.push(format!("#message shows {message:?}"));
+        }
+        let a1_after = self.value("a1").await?;
+        say(&format!(
+            "e2e:       after the fit: a1 {a1_before} -> {a1_after}, #message {message:?}"
+        ));
+        join(problems)
+    }
+
+    async fn garbage_rejected(&self) -> Step {
+        self.settle().await?;
+        let a1_before = self.value("a1").await?;
+        let liftoff_before = self.liftoff().await?;
+        self.set_value("gauge-text", "12, 14, oops\nbanana\n", &["input"])
+            .await?;
+        self.click("gauge-apply").await?;
+        let mut problems = Vec::new();
+        let message = self
+            .browser
+            .wait_until(
+                "#message to be non-empty",
+                "const el = document.getElementById('message');\
+                 return el ? el.textContent.trim() : '';",
+                vec![],
+                Duration::from_secs(10),
+            )
+            .await;
+        match message {
+            Ok(text) => say(&format!("e2e:       #message {text}")),
+            Err(e) => problems.push(e),
+        }
+        self.settle().await?;
+        let a1_after = self.value("a1").await?;
+        if a1_after != a1_before {
+            problems.push(format!("a1 changed from {a1_before} to {a1_after}"));
+        }
+        let liftoff_after = self.liftoff().await?;
+        if liftoff_after != liftoff_before {
+            problems.push(format!(
+                "lift-off changed from {liftoff_before:?} to {liftoff_after:?}"
+            ));
+        }
+        join(problems)
+    }
+
+    async fn reload_restores(&self) -> Step {
+        self.settle().await?;
+        let range = self.range("a1").await?;
+        // A value of its own (on the step grid), unlike anything set before.
+        let mut target = range.snap(range.min + 0.37 * (range.max - range.min));
+        if target == range.value {
+            target = range.snap(range.min + 0.63 * (range.max - range.min));
+        }
+        let stored_before = self.stored_state().await?;
+        // A finished drag: input events, then change on release.
+        self.set_value("a1", &fmt_num(target), &["input", "change"])
+            .await?;
+        // The page writes the design to the URL and localStorage; wait for that to happen.
+        let stored = self
+            .browser
+            .wait_until(
+                "the URL or localStorage to change",
+                "return (location.href + '\\n' + JSON.stringify(Object.assign({}, localStorage)))\
+                 !== arguments[0];",
+                vec![json!(stored_before)],
+                Duration::from_secs(10),
+            )
+            .await;
+        if let Err(e) = &stored {
+            say(&format!("e2e:       {e}"));
+        }
+        self.settle().await?;
+        let before = self.design().await?;
+        let url_before = self
+            .browser
+            .js("read the URL", "return location.href;", vec![])
+            .await?;
+        self.browser.reload().await?;
+        self.settle().await?;
+        let after = self.design().await?;
+        say(&format!(
+            "e2e:       design before reload {before:?}, after {after:?} (URL {url_before})"
+        ));
+        let mut problems = Vec::new();
+        for ((id, was), (_, now)) in before.iter().zip(&after) {
+            if was != now {
+                problems.push(format!("{id} was {was:?}, after the reload {now:?}"));
+            }
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            if stored.is_err() {
+                problems
+                    .push("(neither the URL nor localStorage changed when a1 was set)".to_owned());
+            }
+            join(problems)
+        }
+    }
+
+    // --- page helpers --------------------------------------------------------------------
+
+    async fn value(&self, id: &str) -> Step<String> {
+        let v = self
+            .browser
+            .js(
+                &format!("read #{id}.value"),
+                "const el = document.getElementById(arguments[0]);\
+                 return el ? String(el.value) : null;",
+                vec![json!(id)],
+            )
+            .await?;
+        v.as_str()
+            .map(str::to_owned)
+            .ok_or_else(|| format!("#{id} is missing"))
+    }
+
+    async fn text(&self, id: &str) -> Step<String> {
+        let v = self
+            .browser
+            .js(
+                &format!("read #{id} text"),
+                "const el = document.getElementById(arguments[0]);\
+                 return el ? el.textContent.trim() : null;",
+                vec![json!(id)],
+            )
+            .await?;
+        v.as_str()
+            .map(str::to_owned)
+            .ok_or_else(|| format!("#{id} is missing"))
+    }
+
+    async fn canvas(&self, id: &str) -> Step<String> {
+        let v = self
+            .browser
+            .js(
+                &format!("read #{id} pixels"),
+                "const el = document.getElementById(arguments[0]);\
+                 return el && el.toDataURL ? el.toDataURL() : null;",
+                vec![json!(id)],
+            )
+            .await?;
+        v.as_str()
+            .map(str::to_owned)
+            .ok_or_else(|| format!("#{id} is missing or not a canvas"))
+    }
+
+    /// Sets `.value` and dispatches `events` (bubbling); returns the value the element kept
+    /// (a range snaps and clamps).
+    async fn set_value(&self, id: &str, value: &str, events: &[&str]) -> Step<String> {
+        let v = self
+            .browser
+            .js(
+                &format!("set #{id}"),
+                "const [id, value, events] = arguments;\
+                 const el = document.getElementById(id);\
+                 if (!el) return null;\
+                 el.value = value;\
+                 for (const e of events) el.dispatchEvent(new Event(e, { bubbles: true }));\
+                 return String(el.value);",
+                vec![json!(id), json!(value), json!(events)],
+            )
+            .await?;
+        v.as_str()
+            .map(str::to_owned)
+            .ok_or_else(|| format!("#{id} is missing"))
+    }
+
+    async fn click(&self, id: &str) -> Step {
+        let v = self
+            .browser
+            .js(
+                &format!("click #{id}"),
+                "const el = document.getElementById(arguments[0]);\
+                 if (!el) return false; el.click(); return true;",
+                vec![json!(id)],
+            )
+            .await?;
+        if v == json!(true) {
+            Ok(())
+        } else {
+            Err(format!("#{id} is missing"))
+        }
+    }
+
+    async fn range(&self, id: &str) -> Step<Range> {
+        let v = self
+            .browser
+            .js(
+                &format!("read #{id} range"),
+                "const el = document.getElementById(arguments[0]);\
+                 if (!el) return null;\
+                 const step = el.step === 'any' || el.step === '' ? 0 : Number(el.step);\
+                 return [Number(el.min || 0), Number(el.max || 100), step, Number(el.value)];",
+                vec![json!(id)],
+            )
+            .await?;
+        let n: Vec<f64> = v
+            .as_array()
+            .ok_or_else(|| format!("#{id} is missing"))?
+            .iter()
+            .map(|x| x.as_f64().unwrap_or(f64::NAN))
+            .collect();
+        match n[..] {
+            [min, max, step, value] if min < max && value.is_finite() => Ok(Range {
+                min,
+                max,
+                step,
+                value,
+            }),
+            _ => Err(format!("#{id} has no usable min/max/value: {v}")),
+        }
+    }
+
+    async fn liftoff(&self) -> Step<(String, String)> {
+        Ok((
+            self.text("liftoff-car").await?,
+            self.text("liftoff-truck").await?,
+        ))
+    }
+
+    async fn wait_liftoff_shown(&self) -> Step {
+        self.browser
+            .wait_until(
+                "#liftoff-car and #liftoff-truck to show a value",
+                "const t = id => { const el = document.getElementById(id);\
+                   return el ? el.textContent.trim() : ''; };\
+                 return t('liftoff-car') !== '' && t('liftoff-truck') !== '';",
+                vec![],
+                MAX_WAIT,
+            )
+            .await
+            .map(|_| ())
+    }
+
+    async fn wait_canvas_changed(&self, id: &str, before: &str) -> Step {
+        self.browser
+            .wait_until(
+                &format!("#{id} to be redrawn differently"),
+                "const el = document.getElementById(arguments[0]);\
+                 return !!el && !!el.toDataURL && el.toDataURL() !== arguments[1];",
+                vec![json!(id), json!(before)],
+                MAX_WAIT,
+            )
+            .await
+            .map(|_| ())
+    }
+
+    async fn wait_liftoff_changed(&self, before: &(String, String)) -> Step {
+        let waited = self
+            .browser
+            .wait_until(
+                "#liftoff-car or #liftoff-truck to change",
+                "const t = id => { const el = document.getElementById(id);\
+                   return el ? el.textContent.trim() : ''; };\
+                 return t('liftoff-car') !== arguments[0] || t('liftoff-truck') !== arguments[1];",
+                vec![json!(before.0), json!(before.1)],
+                MAX_WAIT,
+            )
+            .await;
+        waited
+            .map(|_| ())
+            .map_err(|e| format!("{e}; they stayed car {:?}, truck {:?}", before.0, before.1))
+    }
+
+    /// Waits (at most 15 s) until the charts, the lift-off speeds and #message have not
+    /// changed for about half a second: the page has finished reacting. The animation canvas
+    /// is left out (it moves by design). Never fails for a page that keeps changing.
+    async fn settle(&self) -> Step {
+        self.browser.two_frames().await?;
+        let snapshot = "const c = id => { const el = document.getElementById(id);\
+                          return el && el.toDataURL ? el.toDataURL() : ''; };\
+                        const t = id => { const el = document.getElementById(id);\
+                          return el ? el.textContent : ''; };\
+                        return [c('profile-chart'), c('sweep-chart'), t('liftoff-car'),\
+                                t('liftoff-truck'), t('message')].join('|');";
+        let deadline = std::time::Instant::now() + Duration::from_secs(15);
+        let mut last = Value::Null;
+        let mut same = 0;
+        while std::time::Instant::now() < deadline && same < 3 {
+            let now = self
+                .browser
+                .js("snapshot the views", snapshot, vec![])
+                .await?;
+            if now == last {
+                same += 1;
+            } else {
+                same = 0;
+                last = now;
+            }
+            tokio::time::sleep(Duration::from_millis(150)).await;
+        }
+        Ok(())
+    }
+
+    /// `location.href` and localStorage, one string.
+    async fn stored_state(&self) -> Step<String> {
+        let v = self
+            .browser
+            .js(
+                "read the URL and localStorage",
+                "return location.href + '\\n' + JSON.stringify(Object.assign({}, localStorage));",
+                vec![],
+            )
+            .await?;
+        Ok(v.as_str().unwrap_or_default().to_owned())
+    }
+
+    /// The values of the design's range inputs.
+    async fn design(&self) -> Step<Vec<(&'static str, String)>> {
+        let mut out = Vec::new();
+        for id in RANGES {
+            out.push((id, self.value(id).await?));
+        }
+        Ok(out)
+    }
+}
+
+/// A range input's bounds, step (0: any) and value.
+#[derive(Debug)]
+struct Range {
+    min: f64,
+    max: f64,
+    step: f64,
+    value: f64,
+}
+
+impl Range {
+    /// `x` on the input's step grid, inside its bounds.
+    fn snap(&self, x: f64) -> f64 {
+        let x = if self.step > 0.0 {
+            self.min + ((x - self.min) / self.step).round() * self.step
+        } else {
+            x
+        };
+        // Strip the float noise of the grid arithmetic.
+        let x = (x * 1e9).round() / 1e9;
+        x.clamp(self.min, self.max)
+    }
+}
+
+/// A number the way an `<input>` takes it.
+fn fmt_num(x: f64) -> String {
+    let s = format!("{x:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+/// "12.5" (finite, > 0) or "none".
+fn liftoff_text_ok(text: &str) -> bool {
+    text == "none" || text.parse::<f64>().is_ok_and(|v| v.is_finite() && v > 0.0)
+}
+
+/// Whether #message holds an error rather than nothing (or a neutral note).
+fn looks_like_error(message: &str) -> bool {
+    let lower = message.to_lowercase();
+    [
+        "error", "invalid", "cannot", "failed", "line ", "expected", "need",
+    ]
+    .iter()
+    .any(|w| lower.contains(w))
+}
+
+/// String-gauge readings of a 3.7 m long, 75 mm high circular-arc hump every 0.1 m: one
+/// `x y` pair per line, both in mm, y measured down from a string 100 mm above the road (so the
+/// end readings are y0 = 100 mm).
+fn gauge_readings_text() -> String {
+    let (chord, height, y0) = (3.7_f64, 0.075_f64, 100.0_f64);
+    let radius = (chord * chord / 4.0 + height * height) / (2.0 * height);
+    let mut text = String::from("# x (mm)  y (mm): 3.7 m x 75 mm circular hump\n");
+    for i in 0..=37 {
+        let x = i as f64 * 0.1;
+        let h = ((radius * radius - (x - chord / 2.0).powi(2)).sqrt() - (radius - height)).max(0.0);
+        text.push_str(&format!("{:.0} {:.1}\n", x * 1000.0, y0 - h * 1000.0));
+    }
+    text
+}
+
+fn none_or_list(problems: &Value) -> Step {
+    let list: Vec<String> = problems
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(str::to_owned))
+                .collect()
+        })
+        .unwrap_or_default();
+    join(list)
+}
+
+fn join(problems: Vec<String>) -> Step {
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(problems.join("; "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn liftoff_texts() {
+        assert!(liftoff_text_ok("none"));
+        assert!(liftoff_text_ok("31.5"));
+        assert!(!liftoff_text_ok(""));
+        assert!(!liftoff_text_ok("31.5 km/h"));
+        assert!(!liftoff_text_ok("NaN"));
+        assert!(!liftoff_text_ok("-3"));
+    }
+
+    #[test]
+    fn gauge_text_is_38_readings_with_100_mm_ends() {
+        let text = gauge_readings_text();
+        let readings =
+            hump::profile::gauge::parse(&text, hump::profile::gauge::LengthUnit::Mm, None, None)
+                .unwrap();
+        assert_eq!(readings.x_m.len(), 38);
+        assert!((readings.y0_m - 0.1).abs() < 1e-12);
+        let peak = readings.heights().into_iter().fold(0.0, f64::max);
+        assert!((peak - 0.075).abs() < 1e-4, "peak {peak}");
+    }
+
+    #[test]
+    fn snap_keeps_to_the_grid() {
+        let r = Range {
+            min: 0.0,
+            max: 10.0,
+            step: 0.5,
+            value: 2.0,
+        };
+        assert_eq!(r.snap(3.7), 3.5);
+        assert_eq!(r.snap(12.0), 10.0);
+        assert_eq!(fmt_num(3.5), "3.5");
+        assert_eq!(fmt_num(10.0), "10");
+    }
+}
