@@ -300,6 +300,23 @@ impl Run<'_> {
         self.settle().await?;
         let profile_before = self.canvas("profile-chart").await?;
         let a1_before = self.value("a1").await?;
+        // The readings are in mm. The unit control is no promised hook: set it if it is there.
+        let unit = self
+            .browser
+            .js(
+                "set the gauge unit to mm (if the page has #gauge-unit)",
+                "const el = document.getElementById('gauge-unit');\
+                 if (!el) return null;\
+                 el.value = 'mm';\
+                 el.dispatchEvent(new Event('input', { bubbles: true }));\
+                 el.dispatchEvent(new Event('change', { bubbles: true }));\
+                 return el.value;",
+                vec![],
+            )
+            .await?;
+        if !unit.is_null() {
+            say(&format!("e2e:       #gauge-unit set to {unit}"));
+        }
         self.set_value("gauge-text", &gauge_readings_text(), &["input"])
             .await?;
         self.click("gauge-apply").await?;
@@ -362,9 +379,9 @@ impl Run<'_> {
         self.settle().await?;
         let range = self.range("a1").await?;
         // A value of its own (on the step grid), unlike anything set before.
-        let mut target = range.snap(range.min + 0.37 * (range.max - range.min));
+        let mut target = range.snap(range.min + 0.63 * (range.max - range.min));
         if target == range.value {
-            target = range.snap(range.min + 0.63 * (range.max - range.min));
+            target = range.snap(range.min + 0.37 * (range.max - range.min));
         }
         let stored_before = self.stored_state().await?;
         // A finished drag: input events, then change on release.
@@ -534,13 +551,20 @@ impl Run<'_> {
         ))
     }
 
+    /// Waits until both lift-off texts read as a number or `none` (the page may show a
+    /// placeholder until its first sweep is done). Fails at once if an element is missing.
     async fn wait_liftoff_shown(&self) -> Step {
+        self.liftoff().await?;
         self.browser
             .wait_until(
-                "#liftoff-car and #liftoff-truck to show a value",
-                "const t = id => { const el = document.getElementById(id);\
-                   return el ? el.textContent.trim() : ''; };\
-                 return t('liftoff-car') !== '' && t('liftoff-truck') !== '';",
+                "#liftoff-car and #liftoff-truck to read as a number or `none`",
+                "const ok = id => { const el = document.getElementById(id);\
+                   const t = el ? el.textContent.trim() : '';\
+                   return t === 'none' || (t !== '' && Number.isFinite(Number(t)));\
+                 };\
+                 const t = id => document.getElementById(id).textContent.trim();\
+                 return ok('liftoff-car') && ok('liftoff-truck')\
+                   ? true : [t('liftoff-car'), t('liftoff-truck')].join(' / ');",
                 vec![],
                 MAX_WAIT,
             )
@@ -621,11 +645,12 @@ impl Run<'_> {
         Ok(v.as_str().unwrap_or_default().to_owned())
     }
 
-    /// The values of the design's range inputs.
+    /// The values of the design's range inputs (`(missing)` for an absent one).
     async fn design(&self) -> Step<Vec<(&'static str, String)>> {
         let mut out = Vec::new();
         for id in RANGES {
-            out.push((id, self.value(id).await?));
+            let value = self.value(id).await.unwrap_or_else(|_| "(missing)".into());
+            out.push((id, value));
         }
         Ok(out)
     }
