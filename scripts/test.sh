@@ -13,16 +13,21 @@ export CHROMEDRIVER="${CHROMEDRIVER:-/usr/bin/chromedriver}"
 
 step() { printf '\n==> %s\n' "$*"; }
 
-# End-to-end tests of the built page (dist/ served on 127.0.0.1, Chromium driven through
-# chromedriver). Runs only once tests/e2e exists; whoever adds it fills in the command here.
+# End-to-end tests of the built page: tests/e2e serves dist/ (built above by trunk) on
+# 127.0.0.1 and drives headless Chromium through $CHROMEDRIVER. HUMP_E2E_DIST switches the test
+# on (without it, as in the plain `cargo test` at the end, it skips and says so); --nocapture
+# shows each check and where the screenshots went.
 run_e2e_tests() {
     if [[ ! -e tests/e2e ]]; then
         step "end-to-end tests: skipped (no tests/e2e yet)"
         return 0
     fi
-    step "end-to-end tests (tests/e2e)"
-    printf 'tests/e2e exists but run_e2e_tests in scripts/test.sh has no command for it yet\n' >&2
-    return 1
+    if [[ ! -f dist/index.html ]]; then
+        printf 'end-to-end tests: dist/index.html is missing; the release bundle step must run first\n' >&2
+        return 1
+    fi
+    step "end-to-end tests (tests/e2e: dist/ in headless Chromium)"
+    HUMP_E2E_DIST="$PWD/dist" cargo test --test e2e -- --nocapture
 }
 
 step "format"
