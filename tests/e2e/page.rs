@@ -332,6 +332,7 @@ impl Run<'_> {
         if looks_like_error(&message) {
             problems.push(format!("#message shows {message:?}"));
         }
+        self.shot("05-gauge-fit").await;
         let a1_after = self.value("a1").await?;
         say(&format!(
             "e2e:       after the fit: a1 {a1_before} -> {a1_after}, #message {message:?}"
@@ -597,6 +598,13 @@ impl Run<'_> {
                 MAX_WAIT,
             )
             .await;
+        if waited.is_ok() {
+            let (car, truck) = self.liftoff().await?;
+            say(&format!(
+                "e2e:       lift-off car {:?} -> {car:?}, truck {:?} -> {truck:?}",
+                before.0, before.1
+            ));
+        }
         waited
             .map(|_| ())
             .map_err(|e| format!("{e}; they stayed car {:?}, truck {:?}", before.0, before.1))
