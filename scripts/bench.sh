@@ -18,5 +18,5 @@ step "release bundle: trunk build --release --offline"
 trunk build --release --offline
 
 # HUMP_E2E_DIST switches the browser benchmark on; without it benches/page.rs skips.
-step "benchmarks: native and browser (cargo bench)"
-HUMP_E2E_DIST="$PWD/dist" cargo bench
+step "benchmarks: native and browser (cargo bench --benches)"
+HUMP_E2E_DIST="$PWD/dist" cargo bench --benches

@@ -11,6 +11,10 @@
 //! The page is driven only through the hooks it promises (element ids, `data-ready`); the
 //! checks are in [`page`], the server/driver/session plumbing in [`support`].
 
+// Native only: it drives a browser from outside (a `cargo test --target wasm32-unknown-unknown`
+// finds nothing here, and the WebDriver client is a native-only dev-dependency).
+#![cfg(not(target_arch = "wasm32"))]
+
 mod page;
 mod support;
 
