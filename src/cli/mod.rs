@@ -12,6 +12,7 @@ use clap::{Args, Parser, Subcommand};
 
 mod fit;
 mod input;
+mod physics;
 mod simulate;
 mod sweep;
 mod table;

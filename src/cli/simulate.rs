@@ -3,10 +3,12 @@
 use std::fmt::Write;
 
 use clap::Args;
-use hump::metrics::Evaluator;
+use hump::metrics::comfort::ComfortReport;
+use hump::metrics::{CrossingReport, Evaluator};
 use hump::sim::probe;
 use serde_json::json;
 
+use super::physics::{self, ContactArg, Flights, ModelArgs};
 use super::sweep::axle_name;
 use super::{input, CliError, CliResult, ProfileArgs, VehicleArg};
 
@@ -19,6 +21,8 @@ pub struct SimulateArgs {
     /// Speed, km/h (0 < KMH ≤ 400).
     #[arg(long, value_name = "KMH", allow_negative_numbers = true)]
     speed: f64,
+    #[command(flatten)]
+    model: ModelArgs,
     /// One JSON object: the time histories and the report.
     #[arg(long, conflicts_with = "csv")]
     json: bool,
@@ -37,17 +41,44 @@ pub fn run(args: &SimulateArgs) -> CliResult<String> {
     let (vehicle, profile) = (&named_v.vehicle, &named_p.profile);
     let kmh = args.speed;
     let eval = Evaluator::new(vehicle)?;
-    let report = eval.report(profile, kmh)?;
-    let note = if report.liftoff.is_some() {
-        "A wheel lifts off during this crossing: the linear model is outside its range (the tire \
-         would pull on the road), so the results after lift-off are not physical."
+    let road = physics::road(&args.model, vehicle.kind(), profile)?;
+    let contact = args.model.contact;
+    let run = physics::crossing(&eval, &road, contact, kmh)?;
+    let c = &run.crossing;
+    // The paper's case (bonded tires, point contact) keeps the evaluator's report (closed form
+    // for harmonic humps); otherwise the report is of the crossing that was simulated.
+    let report = if contact == ContactArg::Linear && road.envelope.is_none() {
+        eval.report(profile, kmh)?
     } else {
-        "Both wheels stay on the road."
+        CrossingReport {
+            speed_kmh: kmh,
+            ..eval.report_of(c)
+        }
+    };
+    let comfort = physics::comfort(c);
+    let note = match (&run.flights, report.liftoff.is_some()) {
+        (Some(f), _) if f.any() => {
+            "Unilateral tires: a wheel leaves the road and lands again (flights above)."
+        }
+        (Some(_), _) => "Unilateral tires: both wheels stay on the road.",
+        (None, true) => {
+            "A wheel lifts off during this crossing: the linear model is outside its range (the \
+             tire would pull on the road), so the results after lift-off are not physical; \
+             --contact unilateral lets the wheel fly."
+        }
+        (None, false) => "Both wheels stay on the road.",
     };
     if !(args.json || args.csv) {
-        return summary(&named_v.label, &named_p.label, &report, note);
+        let mut out = summary(&named_v.label, &named_p.label, &report, &comfort)?;
+        if let Some(line) = road.describe() {
+            writeln!(out, "{line}")?;
+        }
+        if let Some(f) = &run.flights {
+            flights_summary(&mut out, f)?;
+        }
+        writeln!(out, "\n{note}")?;
+        return Ok(out);
     }
-    let c = eval.crossing(profile, kmh)?;
     let p = |i: usize| -> CliResult<&[f64]> {
         c.probes
             .get(i)
@@ -69,7 +100,11 @@ pub fn run(args: &SimulateArgs) -> CliResult<String> {
     ];
     if args.csv {
         let mut out = String::with_capacity(c.t.len() * 160);
-        writeln!(out, "{CSV_HEADER}")?;
+        write!(out, "{CSV_HEADER}")?;
+        if run.flights.is_some() {
+            write!(out, ",airborne_front,airborne_rear")?;
+        }
+        out.push('\n');
         for i in 0..c.t.len() {
             for (j, col) in cols.iter().enumerate() {
                 if j > 0 {
@@ -77,15 +112,27 @@ pub fn run(args: &SimulateArgs) -> CliResult<String> {
                 }
                 write!(out, "{:?}", col.get(i).copied().unwrap_or(f64::NAN))?;
             }
+            if let Some(f) = &run.flights {
+                for a in &f.airborne {
+                    let bit = a.get(i).copied().unwrap_or(false);
+                    write!(out, ",{}", u8::from(bit))?;
+                }
+            }
             out.push('\n');
         }
         return Ok(out);
     }
-    let v = json!({
+    let mut v = json!({
         "vehicle": vehicle.to_value(),
         "profile": profile,
         "profile_description": profile.describe(),
         "speed_kmh": kmh,
+        "contact": match contact {
+            ContactArg::Linear => "linear",
+            ContactArg::Unilateral => "unilateral",
+        },
+        "envelope": road.envelope_json(),
+        "lead_in_m": road.lead_in_m,
         "front_exit_s": c.front_exit_s,
         "rear_entry_s": c.rear_entry_s,
         "rear_exit_s": c.rear_exit_s,
@@ -99,16 +146,66 @@ pub fn run(args: &SimulateArgs) -> CliResult<String> {
         "gap_m": cols[10],
         "gap_at_m": c.gap_at,
         "report": report,
+        "comfort": comfort,
         "note": note,
     });
+    if let (Some(f), Some(obj)) = (&run.flights, v.as_object_mut()) {
+        obj.insert("airborne_front".into(), json!(f.airborne[0]));
+        obj.insert("airborne_rear".into(), json!(f.airborne[1]));
+        obj.insert(
+            "flights".into(),
+            json!({"front": f.tires[0], "rear": f.tires[1]}),
+        );
+    }
     Ok(format!("{v:#}\n"))
+}
+
+fn flights_summary(out: &mut String, f: &Flights) -> CliResult<()> {
+    writeln!(out, "\nWheel flights (unilateral tires)")?;
+    for (name, tire) in ["front", "rear"].iter().zip(&f.tires) {
+        if tire.flights.is_empty() {
+            writeln!(out, "  {name:<5}  none")?;
+            continue;
+        }
+        for fl in &tire.flights {
+            let end = fl
+                .end_s
+                .map_or("end of run".to_string(), |t| format!("{t:.4} s"));
+            let landing = match (fl.landing_load_n, fl.landing_load_at_s) {
+                (Some(n), Some(at)) => format!("landing load {n:.0} N at t = {at:.4} s"),
+                (Some(n), None) => format!("landing load {n:.0} N"),
+                _ => "does not land".to_string(),
+            };
+            writeln!(
+                out,
+                "  {name:<5}  t = {:.4} s to {end} ({:.4} s airborne), {landing}",
+                fl.start_s, fl.duration_s
+            )?;
+        }
+    }
+    writeln!(
+        out,
+        "  total airborne time {:.4} s front, {:.4} s rear",
+        f.tires[0].airborne_s, f.tires[1].airborne_s
+    )?;
+    let peak = |t: &hump::sim::unilateral::TireFlights| {
+        t.max_landing_load_n
+            .map_or("–".to_string(), |n| format!("{n:.0} N"))
+    };
+    writeln!(
+        out,
+        "  peak landing impact load {} front, {} rear",
+        peak(&f.tires[0]),
+        peak(&f.tires[1])
+    )?;
+    Ok(())
 }
 
 fn summary(
     vehicle: &str,
     profile: &str,
-    r: &hump::metrics::CrossingReport,
-    note: &str,
+    r: &CrossingReport,
+    cf: &ComfortReport,
 ) -> CliResult<String> {
     let mut out = String::new();
     writeln!(out, "Vehicle: {vehicle}")?;
@@ -164,6 +261,38 @@ fn summary(
             ""
         }
     )?;
-    writeln!(out, "\n{note}")?;
+    writeln!(
+        out,
+        "\nComfort (ISO 2631-1, {:?}-weighted seat acceleration, {:.3} s analysed)",
+        cf.weighting, cf.duration_s
+    )?;
+    writeln!(
+        out,
+        "  a_w (weighted RMS)        {:8.3} m/s²  ({})",
+        cf.a_w_ms2,
+        physics::reactions_text(&cf.reactions)
+    )?;
+    writeln!(
+        out,
+        "  crest factor              {:8.2}{}",
+        cf.crest_factor,
+        if cf.crest_warning {
+            "        warning: above 9, the RMS method is not adequate (use MTVV and VDV)"
+        } else {
+            ""
+        }
+    )?;
+    writeln!(
+        out,
+        "  MTVV (running RMS, 1 s)   {:8.3} m/s²  at t = {:.3} s ({})",
+        cf.mtvv_ms2,
+        cf.mtvv_at_s,
+        physics::reactions_text(&cf.reactions_mtvv)
+    )?;
+    writeln!(
+        out,
+        "  VDV                       {:8.3} m/s^1.75",
+        cf.vdv_ms175
+    )?;
     Ok(out)
 }

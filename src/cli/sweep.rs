@@ -4,9 +4,12 @@
 use std::fmt::Write;
 
 use clap::Args;
-use hump::metrics::{Axle, Evaluator};
+use hump::metrics::comfort::ComfortReport;
+use hump::metrics::{Axle, CrossingReport, Evaluator, SpeedSweep};
+use hump::sim::unilateral::TireFlights;
 use serde_json::json;
 
+use super::physics::{self, ContactArg, ModelArgs, Road};
 use super::table::Table;
 use super::{input, CliResult, ProfileArgs, VehicleArg};
 
@@ -22,6 +25,8 @@ pub struct SweepArgs {
     /// Speed grid FROM:TO:STEP in km/h, TO included when it falls on the grid (e.g. 5:60:5).
     #[arg(long, value_name = "FROM:TO:STEP")]
     speeds: String,
+    #[command(flatten)]
+    model: ModelArgs,
     /// One JSON object instead of the table.
     #[arg(long)]
     json: bool,
@@ -34,17 +39,71 @@ pub fn axle_name(a: Axle) -> &'static str {
     }
 }
 
+/// One speed of the sweep.
+struct Row {
+    report: CrossingReport,
+    comfort: ComfortReport,
+    /// Front and rear flights (`--contact unilateral` only).
+    flights: Option<[TireFlights; 2]>,
+}
+
 pub fn run(args: &SweepArgs) -> CliResult<String> {
     let named_v = input::vehicle(&args.vehicle.vehicle)?;
     let named_p = input::profile(&args.profile)?;
     let speeds = input::speeds(&args.speeds)?;
     let (vehicle, profile) = (&named_v.vehicle, &named_p.profile);
     let eval = Evaluator::new(vehicle)?;
-    let sweep = eval.sweep(profile, &speeds)?;
-    let liftoff = eval.liftoff_speed_from_sweep(profile, &sweep, LIFTOFF_TOL_KMH)?;
+    let road = physics::road(&args.model, vehicle.kind(), profile)?;
+    let contact = args.model.contact;
+    let unilateral = contact == ContactArg::Unilateral;
+    let mut rows = Vec::with_capacity(speeds.len());
+    if contact == ContactArg::Linear && road.envelope.is_none() {
+        // The paper's model: the evaluator's reports (closed form for harmonic humps), and a
+        // full crossing per speed for the comfort figures.
+        for r in eval.sweep(profile, &speeds)?.reports {
+            let c = eval.crossing(profile, r.speed_kmh)?;
+            rows.push(Row {
+                comfort: physics::comfort(&c),
+                report: r,
+                flights: None,
+            });
+        }
+    } else {
+        for &kmh in &speeds {
+            let run = physics::crossing(&eval, &road, contact, kmh)?;
+            rows.push(Row {
+                report: CrossingReport {
+                    speed_kmh: kmh,
+                    ..eval.report_of(&run.crossing)
+                },
+                comfort: physics::comfort(&run.crossing),
+                flights: run.flights.map(|f| f.tires),
+            });
+        }
+    }
+    // The lift-off speed is the bonded model's (as the paper defines it), on the road the
+    // vehicle sees.
+    let liftoff = if unilateral {
+        eval.liftoff_speed(&road.profile, &speeds, LIFTOFF_TOL_KMH)?
+    } else {
+        let sweep = SpeedSweep {
+            speeds_kmh: speeds.clone(),
+            reports: rows.iter().map(|r| r.report.clone()).collect(),
+        };
+        eval.liftoff_speed_from_sweep(&road.profile, &sweep, LIFTOFF_TOL_KMH)?
+    };
+    let first_flight = if unilateral {
+        first_flight_kmh(&eval, &road, &speeds, &rows)?
+    } else {
+        None
+    };
     let critical = eval.critical_speed_kmh(profile);
     let freqs = eval.model().modes()?.frequencies_hz;
-    let rs = &sweep.reports;
+    let sweep = SpeedSweep {
+        speeds_kmh: speeds,
+        reports: Vec::new(),
+    };
+    let rs: Vec<&CrossingReport> = rows.iter().map(|r| &r.report).collect();
     let note = match liftoff {
         Some(v) => format!(
             "A wheel lifts off from {v:.2} km/h: results at and above that speed are outside the \
@@ -54,11 +113,21 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
                  outside the linear model (the tire would pull on the road)."
             .to_string(),
     };
+    let note = if unilateral {
+        format!(
+            "Unilateral tires: the figures are those of tires that push but cannot pull, so they \
+             stay physical above the lift-off speed. The linear model's note: {note}"
+        )
+    } else {
+        note
+    };
     if args.json {
-        let col = |f: &dyn Fn(&hump::metrics::CrossingReport) -> f64| -> Vec<f64> {
-            rs.iter().map(f).collect()
+        let col =
+            |f: &dyn Fn(&CrossingReport) -> f64| -> Vec<f64> { rs.iter().map(|r| f(r)).collect() };
+        let ccol = |f: &dyn Fn(&ComfortReport) -> f64| -> Vec<f64> {
+            rows.iter().map(|r| f(&r.comfort)).collect()
         };
-        let v = json!({
+        let mut v = json!({
             "vehicle": vehicle.to_value(),
             "profile": profile,
             "profile_description": profile.describe(),
@@ -72,6 +141,13 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
                 "rear": col(&|r| r.min_tire_load_n[1]),
             },
             "min_gap_m": col(&|r| r.min_gap_m),
+            "a_w_ms2": ccol(&|c| c.a_w_ms2),
+            "mtvv_ms2": ccol(&|c| c.mtvv_ms2),
+            "vdv_ms175": ccol(&|c| c.vdv_ms175),
+            "crest_factor": ccol(&|c| c.crest_factor),
+            "contact": if unilateral { "unilateral" } else { "linear" },
+            "envelope": road.envelope_json(),
+            "lead_in_m": road.lead_in_m,
             "liftoff": rs.iter().map(|r| r.liftoff.clone()).collect::<Vec<_>>(),
             "liftoff_speed_kmh": liftoff,
             "liftoff_tolerance_kmh": LIFTOFF_TOL_KMH,
@@ -79,45 +155,93 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
             "natural_frequencies_hz": freqs,
             "note": note,
         });
+        if let (true, Some(obj)) = (unilateral, v.as_object_mut()) {
+            let tire = |w: usize,
+                        f: &dyn Fn(&TireFlights) -> serde_json::Value|
+             -> Vec<serde_json::Value> {
+                rows.iter()
+                    .map(|r| {
+                        r.flights
+                            .as_ref()
+                            .map_or(serde_json::Value::Null, |t| f(&t[w]))
+                    })
+                    .collect()
+            };
+            obj.insert(
+                "airborne_s".into(),
+                json!({"front": tire(0, &|t| json!(t.airborne_s)), "rear": tire(1, &|t| json!(t.airborne_s))}),
+            );
+            obj.insert(
+                "max_landing_load_n".into(),
+                json!({
+                    "front": tire(0, &|t| json!(t.max_landing_load_n)),
+                    "rear": tire(1, &|t| json!(t.max_landing_load_n)),
+                }),
+            );
+            obj.insert("first_flight_speed_kmh".into(), json!(first_flight));
+        }
         return Ok(format!("{v:#}\n"));
     }
     let mut out = String::new();
     writeln!(out, "Vehicle: {}", named_v.label)?;
     writeln!(out, "Profile: {}", named_p.label)?;
+    if let Some(line) = road.describe() {
+        writeln!(out, "{line}")?;
+    }
+    if unilateral {
+        writeln!(out, "Contact: unilateral (tires push but cannot pull)")?;
+    }
     writeln!(out)?;
-    let mut t = Table::new(
-        &[
-            &[
-                "speed",
-                "seat acc",
-                "seat",
-                "body acc",
-                "pitch acc",
-                "SWS f",
-                "SWS r",
-                "min load f",
-                "min load r",
-                "min gap",
-                "",
-            ],
-            &[
-                "km/h", "m/s²", "g", "m/s²", "rad/s²", "mm", "mm", "kN", "kN", "mm", "",
-            ],
-        ],
-        &[10],
-    );
-    for r in rs {
+    let mut head: Vec<&str> = vec![
+        "speed",
+        "seat acc",
+        "seat",
+        "MTVV",
+        "body acc",
+        "pitch acc",
+        "SWS f",
+        "SWS r",
+        "min load f",
+        "min load r",
+        "min gap",
+    ];
+    let mut units: Vec<&str> = vec![
+        "km/h", "m/s²", "g", "m/s²", "m/s²", "rad/s²", "mm", "mm", "kN", "kN", "mm",
+    ];
+    if unilateral {
+        head.extend(["flight f", "flight r", "landing f", "landing r"]);
+        units.extend(["s", "s", "kN", "kN"]);
+    }
+    head.push("");
+    units.push("");
+    let mark_col = head.len() - 1;
+    let mut t = Table::new(&[&head, &units], &[mark_col]);
+    for row in &rows {
+        let r = &row.report;
         let mut mark = Vec::new();
-        if let Some(l) = &r.liftoff {
-            mark.push(format!("<- lift-off ({})", axle_name(l.axle)));
+        match (&row.flights, &r.liftoff) {
+            (Some(f), _) => {
+                let flying: Vec<&str> = ["front", "rear"]
+                    .into_iter()
+                    .zip(f.iter())
+                    .filter(|(_, t)| !t.flights.is_empty())
+                    .map(|(n, _)| n)
+                    .collect();
+                if !flying.is_empty() {
+                    mark.push(format!("<- flight ({})", flying.join(", ")));
+                }
+            }
+            (None, Some(l)) => mark.push(format!("<- lift-off ({})", axle_name(l.axle))),
+            (None, None) => {}
         }
         if r.underbody_contact {
             mark.push("underbody hits".to_string());
         }
-        t.row(vec![
+        let mut cells = vec![
             format!("{}", r.speed_kmh),
             format!("{:.3}", r.peak_seat_acc_ms2),
             format!("{:.3}", r.peak_seat_acc_ms2 / hump::G),
+            format!("{:.3}", row.comfort.mtvv_ms2),
             format!("{:.3}", r.peak_body_acc_ms2),
             format!("{:.3}", r.peak_pitch_acc_rads2),
             format!("{:.1}", r.sws_m[0] * 1e3),
@@ -125,8 +249,20 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
             format!("{:.2}", r.min_tire_load_n[0] / 1e3),
             format!("{:.2}", r.min_tire_load_n[1] / 1e3),
             format!("{:.1}", r.min_gap_m * 1e3),
-            mark.join(", "),
-        ]);
+        ];
+        if let Some(f) = &row.flights {
+            for tire in f {
+                cells.push(format!("{:.4}", tire.airborne_s));
+            }
+            for tire in f {
+                cells.push(
+                    tire.max_landing_load_n
+                        .map_or("–".to_string(), |n| format!("{:.2}", n / 1e3)),
+                );
+            }
+        }
+        cells.push(mark.join(", "));
+        t.row(cells);
     }
     out.push_str(&t.render());
     writeln!(out)?;
@@ -149,6 +285,60 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
         "; critical speed V_cr = ω₁L/π = {critical:.1} km/h (first mode {:.3} Hz)",
         freqs.first().copied().unwrap_or(f64::NAN)
     )?;
+    if unilateral {
+        let at_first = rows
+            .first()
+            .and_then(|r| r.flights.as_ref())
+            .is_some_and(|f| f.iter().any(|t| !t.flights.is_empty()));
+        match first_flight {
+            Some(v) if at_first => writeln!(
+                out,
+                "First wheel flight (unilateral tires): ≤ {v} km/h (already at the lowest speed)"
+            )?,
+            Some(v) => writeln!(
+                out,
+                "First wheel flight (unilateral tires): {v:.1} km/h (the linear model's lift-off \
+                 speed: {})",
+                liftoff.map_or("none in this range".to_string(), |l| format!("{l:.1} km/h"))
+            )?,
+            None => writeln!(
+                out,
+                "First wheel flight (unilateral tires): none in this range"
+            )?,
+        }
+    }
     writeln!(out, "{note}")?;
     Ok(out)
+}
+
+/// The lowest speed at which the unilateral model shows a flight: the first grid speed with
+/// one, bisected against the grid speed below it to [`LIFTOFF_TOL_KMH`].
+fn first_flight_kmh(
+    eval: &Evaluator,
+    road: &Road,
+    speeds: &[f64],
+    rows: &[Row],
+) -> CliResult<Option<f64>> {
+    let flies = |r: &Row| {
+        r.flights
+            .as_ref()
+            .is_some_and(|f| f.iter().any(|t| !t.flights.is_empty()))
+    };
+    let Some(i) = rows.iter().position(flies) else {
+        return Ok(None);
+    };
+    if i == 0 {
+        return Ok(speeds.first().copied());
+    }
+    let (mut lo, mut hi) = (speeds[i - 1], speeds[i]);
+    while hi - lo > LIFTOFF_TOL_KMH {
+        let mid = 0.5 * (lo + hi);
+        let run = physics::crossing(eval, road, ContactArg::Unilateral, mid)?;
+        if run.flights.as_ref().is_some_and(|f| f.any()) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(Some(hi))
 }
