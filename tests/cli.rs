@@ -671,3 +671,364 @@ fn help_lists_presets_units_and_examples() {
         assert!(help.contains("Examples"), "{cmd}:\n{help}");
     }
 }
+
+// ---------------------------------------------------------------- issue 5: comfort, contact, enveloping
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// `simulate … --json` with extra flags.
+fn sim_json(vehicle: &str, profile: &str, kmh: &str, extra: &[&str]) -> Value {
+    let mut args = vec![
+        "simulate",
+        "--vehicle",
+        vehicle,
+        "--profile",
+        profile,
+        "--speed",
+        kmh,
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    ok_json(&args)
+}
+
+fn peak_seat(v: &Value) -> f64 {
+    num(&v["report"]["peak_seat_acc_ms2"])
+}
+
+#[test]
+fn simulate_reports_iso_2631_comfort() {
+    // docs/beyond.md: car, standard hump, 30 km/h: a_w 0.486, MTVV 0.974, VDV 1.164, crest 3.95.
+    let v = sim_json("car", "standard", "30", &[]);
+    let c = &v["comfort"];
+    for (key, want) in [
+        ("a_w_ms2", 0.486),
+        ("mtvv_ms2", 0.974),
+        ("vdv_ms175", 1.164),
+        ("crest_factor", 3.95),
+    ] {
+        let got = num(&c[key]);
+        assert!((got - want).abs() < 0.01 * want, "{key}: {got} vs {want}");
+    }
+    assert_eq!(c["crest_warning"], Value::Bool(false));
+    assert_eq!(
+        c["reactions_mtvv"],
+        serde_json::json!(["fairly_uncomfortable", "uncomfortable"])
+    );
+    let text = ok(&[
+        "simulate",
+        "--vehicle",
+        "car",
+        "--profile",
+        "short-bump",
+        "--speed",
+        "20",
+    ]);
+    for needle in [
+        "ISO 2631-1",
+        "a_w",
+        "crest factor",
+        "MTVV",
+        "VDV",
+        "m/s^1.75",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+}
+
+#[test]
+fn sweep_has_comfort_arrays_and_an_mtvv_column() {
+    let args = [
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speeds",
+        "10:40:10",
+    ];
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let v = ok_json(&json_args);
+    check_sweep(&v, 4);
+    for key in ["a_w_ms2", "mtvv_ms2", "vdv_ms175"] {
+        let xs = floats(&v[key]);
+        assert_eq!(xs.len(), 4, "{key}");
+        assert!(xs.iter().all(|x| *x > 0.0), "{key}: {xs:?}");
+    }
+    // 30 km/h: the same MTVV as `simulate` (docs/beyond.md 0.974).
+    let mtvv = floats(&v["mtvv_ms2"])[2];
+    assert!((mtvv - 0.974).abs() < 0.01, "{mtvv}");
+    // The peak stays the evaluator's (closed form on this harmonic hump).
+    let peak = floats(&v["peak_seat_acc_ms2"])[2];
+    let sim = peak_seat(&sim_json("car", "standard", "30", &[]));
+    assert_eq!(peak, sim);
+    let text = ok(&args);
+    assert!(text.contains("MTVV"), "{text}");
+}
+
+#[test]
+fn unilateral_below_liftoff_is_the_linear_model() {
+    // Profiles on the general engine: identical to 1e-6 relative.
+    for (profile, kmh) in [("short-bump", "3"), ("watts", "30"), ("seminole", "25")] {
+        let lin = sim_json("car", profile, kmh, &[]);
+        let uni = sim_json("car", profile, kmh, &["--contact", "unilateral"]);
+        assert_eq!(uni["contact"], "unilateral");
+        let n = array(&uni, "t_s").len();
+        for key in ["airborne_front", "airborne_rear"] {
+            let a = array(&uni, key);
+            assert_eq!(a.len(), n, "{key}");
+            assert!(
+                a.iter().all(|b| *b == Value::Bool(false)),
+                "{profile}: {key}"
+            );
+        }
+        for tire in ["front", "rear"] {
+            assert!(
+                array(&uni["flights"][tire], "flights").is_empty(),
+                "{profile}: {}",
+                uni["flights"]
+            );
+        }
+        let (a, b) = (peak_seat(&lin), peak_seat(&uni));
+        assert!((a - b).abs() <= 1e-6 * a, "{profile}: {a} vs {b}");
+        assert!(lin.get("flights").is_none() && lin.get("airborne_front").is_none());
+    }
+    // On a harmonic hump the linear figure is the closed form, the unilateral one the time
+    // stepper's: within 1e-4.
+    let lin = peak_seat(&sim_json("car", "standard", "30", &[]));
+    let uni = peak_seat(&sim_json(
+        "car",
+        "standard",
+        "30",
+        &["--contact", "unilateral"],
+    ));
+    assert!((lin - uni).abs() <= 1e-4 * lin, "{lin} vs {uni}");
+}
+
+#[test]
+fn unilateral_above_liftoff_reports_flights() {
+    // Car over the short bump at 40 km/h (lift-off 3.8 km/h): front flight 0.0247–0.0743 s,
+    // landing load 8 096 N (docs/beyond.md).
+    let v = sim_json("car", "short-bump", "40", &["--contact", "unilateral"]);
+    let front = array(&v["flights"]["front"], "flights");
+    assert!(!front.is_empty(), "{}", v["flights"]);
+    let f = &front[0];
+    let (start, end) = (num(&f["start_s"]), num(&f["end_s"]));
+    assert!(
+        (start - 0.0247).abs() < 1e-3 && (end - 0.0743).abs() < 1e-3,
+        "{f}"
+    );
+    assert!((num(&f["duration_s"]) - (end - start)).abs() < 1e-9);
+    let landing = num(&f["landing_load_n"]);
+    assert!((landing - 8096.0).abs() < 0.01 * 8096.0, "{landing}");
+    let flying = array(&v, "airborne_front")
+        .iter()
+        .filter(|b| **b == Value::Bool(true))
+        .count();
+    assert!(flying > 0);
+    let text = ok(&[
+        "simulate",
+        "--vehicle",
+        "car",
+        "--profile",
+        "short-bump",
+        "--speed",
+        "40",
+        "--contact",
+        "unilateral",
+    ]);
+    for needle in [
+        "Wheel flights",
+        "airborne",
+        "landing load",
+        "total airborne time",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+}
+
+#[test]
+fn unilateral_sweep_reports_flights_and_the_first_flight_speed() {
+    let args = [
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        "short-bump",
+        "--speeds",
+        "2:10:2",
+        "--contact",
+        "unilateral",
+    ];
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let v = ok_json(&json_args);
+    for key in ["airborne_s", "max_landing_load_n"] {
+        for tire in ["front", "rear"] {
+            assert_eq!(array(&v[key], tire).len(), 5, "{key}.{tire}");
+        }
+    }
+    let airborne = floats(&v["airborne_s"]["front"]);
+    assert_eq!(airborne[0], 0.0);
+    assert!(airborne[4] > 0.0, "{airborne:?}");
+    assert!(v["max_landing_load_n"]["front"][0].is_null());
+    assert!(num(&v["max_landing_load_n"]["front"][4]) > 4522.0);
+    // The unilateral model first flies where the linear one lifts off (3.82 km/h).
+    let linear = num(&v["liftoff_speed_kmh"]);
+    let first = num(&v["first_flight_speed_kmh"]);
+    assert!((linear - 3.82).abs() < 0.1, "{linear}");
+    assert!((first - linear).abs() <= 0.1, "{first} vs {linear}");
+    let text = ok(&args);
+    for needle in ["flight f", "landing r", "First wheel flight", "<- flight"] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+}
+
+#[test]
+fn enveloping_matters_for_the_short_bump_only() {
+    // docs/beyond.md: car at 20 km/h over the short bump 5.000 → 4.696 (average), 5.292 (disc).
+    let point = peak_seat(&sim_json("car", "short-bump", "20", &[]));
+    for (filter, lead) in [("average", 0.06), ("disc", 0.30)] {
+        let v = sim_json("car", "short-bump", "20", &["--envelope", filter]);
+        let p = peak_seat(&v);
+        assert!((p - point).abs() > 0.03 * point, "{filter}: {p} vs {point}");
+        assert!((num(&v["lead_in_m"]) - lead).abs() < 1e-12);
+        // Times are on the point-contact axis: the run starts lead / V before the hump.
+        let t0 = floats(&v["t_s"])[0];
+        assert!(
+            (t0 + lead / (20.0 / 3.6)).abs() < 1e-9,
+            "{filter}: t0 = {t0}"
+        );
+        assert!(v["comfort"]["mtvv_ms2"].as_f64().is_some());
+    }
+    let avg = peak_seat(&sim_json(
+        "car",
+        "short-bump",
+        "20",
+        &["--envelope", "average"],
+    ));
+    assert!((avg - 4.696).abs() < 0.01, "{avg}");
+    let point = peak_seat(&sim_json("car", "standard", "30", &[]));
+    for extra in [
+        ["--envelope", "average", "--contact-length", "0.12"],
+        ["--envelope", "disc", "--tire-radius", "0.30"],
+    ] {
+        let p = peak_seat(&sim_json("car", "standard", "30", &extra));
+        assert!(
+            (p - point).abs() < 0.02 * point,
+            "{extra:?}: {p} vs {point}"
+        );
+    }
+    // A sweep over an enveloped road, and with both options at once.
+    let v = ok_json(&[
+        "sweep",
+        "--vehicle",
+        "truck",
+        "--profile",
+        "short-bump",
+        "--speeds",
+        "10:20:10",
+        "--envelope",
+        "disc",
+        "--contact",
+        "unilateral",
+        "--json",
+    ]);
+    assert_eq!(v["envelope"]["kind"], "rigid_disc");
+    assert_eq!(num(&v["envelope"]["radius_m"]), 0.5);
+    assert_eq!(floats(&v["mtvv_ms2"]).len(), 2);
+}
+
+#[test]
+fn bad_issue_5_flags_name_the_flag() {
+    for cmd in ["simulate", "sweep"] {
+        let help = ok(&[cmd, "--help"]);
+        for needle in [
+            "--contact <MODE>",
+            "unilateral",
+            "--envelope <FILTER>",
+            "--contact-length <M>",
+            "--tire-radius <M>",
+        ] {
+            assert!(help.contains(needle), "{cmd} --help lacks {needle:?}");
+        }
+    }
+    assert!(ok(&["sweep", "--help"]).contains("--comfort"));
+    let base = [
+        "simulate",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speed",
+        "30",
+    ];
+    for (extra, flag) in [
+        (&["--contact", "sideways"][..], "--contact"),
+        (&["--envelope", "round"][..], "--envelope"),
+        (
+            &["--envelope", "average", "--contact-length", "-1"][..],
+            "--contact-length",
+        ),
+        (
+            &["--envelope", "average", "--contact-length", "abc"][..],
+            "--contact-length",
+        ),
+        (
+            &["--envelope", "disc", "--tire-radius", "0"][..],
+            "--tire-radius",
+        ),
+        (&["--contact-length", "0.1"][..], "--contact-length"),
+        (
+            &["--envelope", "disc", "--contact-length", "0.1"][..],
+            "--contact-length",
+        ),
+    ] {
+        let mut args = base.to_vec();
+        args.extend_from_slice(extra);
+        let err = fails(&args);
+        assert!(err.contains(flag), "{extra:?}: {err}");
+        let mut sweep = vec!["sweep", "--vehicle", "car", "--profile", "standard"];
+        sweep.extend_from_slice(&["--speeds", "10:20:10"]);
+        sweep.extend_from_slice(extra);
+        let err = fails(&sweep);
+        assert!(err.contains(flag), "sweep {extra:?}: {err}");
+    }
+}
+
+#[test]
+fn sweep_comfort_off_skips_the_comfort_figures() {
+    let v = ok_json(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speeds",
+        "10:30:10",
+        "--comfort",
+        "off",
+        "--json",
+    ]);
+    check_sweep(&v, 3);
+    assert!(
+        v["mtvv_ms2"].is_null() && v["a_w_ms2"].is_null(),
+        "{}",
+        v["mtvv_ms2"]
+    );
+    let err = fails(&[
+        "sweep",
+        "--vehicle",
+        "car",
+        "--profile",
+        "standard",
+        "--speeds",
+        "10:30:10",
+        "--comfort",
+        "maybe",
+    ]);
+    assert!(err.contains("--comfort"), "{err}");
+}

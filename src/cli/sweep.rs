@@ -27,6 +27,11 @@ pub struct SweepArgs {
     speeds: String,
     #[command(flatten)]
     model: ModelArgs,
+    /// ISO 2631-1 comfort figures per speed (a_w, MTVV, VDV): they need a full crossing per
+    /// speed, which on a harmonic hump with bonded tires costs far more than the closed-form
+    /// sweep; `off` skips them (the JSON comfort arrays are then null and the MTVV column shows –).
+    #[arg(long, value_name = "on|off", value_parser = ["on", "off"], default_value = "on")]
+    comfort: String,
     /// One JSON object instead of the table.
     #[arg(long)]
     json: bool,
@@ -42,7 +47,8 @@ pub fn axle_name(a: Axle) -> &'static str {
 /// One speed of the sweep.
 struct Row {
     report: CrossingReport,
-    comfort: ComfortReport,
+    /// None with `--comfort off`.
+    comfort: Option<ComfortReport>,
     /// Front and rear flights (`--contact unilateral` only).
     flights: Option<[TireFlights; 2]>,
 }
@@ -56,14 +62,19 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
     let road = physics::road(&args.model, vehicle.kind(), profile)?;
     let contact = args.model.contact;
     let unilateral = contact == ContactArg::Unilateral;
+    let with_comfort = args.comfort == "on";
     let mut rows = Vec::with_capacity(speeds.len());
     if contact == ContactArg::Linear && road.envelope.is_none() {
         // The paper's model: the evaluator's reports (closed form for harmonic humps), and a
         // full crossing per speed for the comfort figures.
         for r in eval.sweep(profile, &speeds)?.reports {
-            let c = eval.crossing(profile, r.speed_kmh)?;
+            let comfort = if with_comfort {
+                Some(physics::comfort(&eval.crossing(profile, r.speed_kmh)?))
+            } else {
+                None
+            };
             rows.push(Row {
-                comfort: physics::comfort(&c),
+                comfort,
                 report: r,
                 flights: None,
             });
@@ -76,7 +87,7 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
                     speed_kmh: kmh,
                     ..eval.report_of(&run.crossing)
                 },
-                comfort: physics::comfort(&run.crossing),
+                comfort: with_comfort.then(|| physics::comfort(&run.crossing)),
                 flights: run.flights.map(|f| f.tires),
             });
         }
@@ -124,8 +135,8 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
     if args.json {
         let col =
             |f: &dyn Fn(&CrossingReport) -> f64| -> Vec<f64> { rs.iter().map(|r| f(r)).collect() };
-        let ccol = |f: &dyn Fn(&ComfortReport) -> f64| -> Vec<f64> {
-            rows.iter().map(|r| f(&r.comfort)).collect()
+        let ccol = |f: &dyn Fn(&ComfortReport) -> f64| -> Option<Vec<f64>> {
+            rows.iter().map(|r| r.comfort.as_ref().map(f)).collect()
         };
         let mut v = json!({
             "vehicle": vehicle.to_value(),
@@ -241,13 +252,15 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
             format!("{}", r.speed_kmh),
             format!("{:.3}", r.peak_seat_acc_ms2),
             format!("{:.3}", r.peak_seat_acc_ms2 / hump::G),
-            format!("{:.3}", row.comfort.mtvv_ms2),
+            row.comfort
+                .as_ref()
+                .map_or("–".to_string(), |c| format!("{:.3}", c.mtvv_ms2)),
             format!("{:.3}", r.peak_body_acc_ms2),
             format!("{:.3}", r.peak_pitch_acc_rads2),
             format!("{:.1}", r.sws_m[0] * 1e3),
             format!("{:.1}", r.sws_m[1] * 1e3),
-            format!("{:.2}", r.min_tire_load_n[0] / 1e3),
-            format!("{:.2}", r.min_tire_load_n[1] / 1e3),
+            kn(r.min_tire_load_n[0]),
+            kn(r.min_tire_load_n[1]),
             format!("{:.1}", r.min_gap_m * 1e3),
         ];
         if let Some(f) = &row.flights {
@@ -309,6 +322,17 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
     }
     writeln!(out, "{note}")?;
     Ok(out)
+}
+
+/// A load in kN with two decimals; a load that rounds to zero prints as 0.00, not −0.00 (the
+/// unilateral engine records loads of ±1e-9 N at a switch).
+fn kn(n: f64) -> String {
+    let s = format!("{:.2}", n / 1e3);
+    if s == "-0.00" {
+        "0.00".into()
+    } else {
+        s
+    }
 }
 
 /// The lowest speed at which the unilateral model shows a flight: the first grid speed with
