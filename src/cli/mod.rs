@@ -94,14 +94,18 @@ enum Command {
     #[command(
         after_help = "Examples:\n  hump sweep --vehicle car --profile standard --speeds 5:60:5\n  \
                             hump sweep --vehicle truck --profile my-hump.json --speeds 10:100:10 --json\n  \
-                            hump sweep --vehicle car --fourier 0.0981,0.0021,0.0026 --length 5.93 --speeds 5:100:5"
+                            hump sweep --vehicle car --fourier 0.0981,0.0021,0.0026 --length 5.93 --speeds 5:100:5\n  \
+                            hump sweep --vehicle car --profile short-bump --speeds 2:20:2 --contact unilateral --envelope average"
     )]
     Sweep(sweep::SweepArgs),
     /// One crossing at one speed: a summary, or the time histories as JSON or CSV.
     #[command(
-        after_help = "Time t = 0 s is the front wheel at the hump's leading edge.\n\n\
+        after_help = "Time t = 0 s is the front wheel at the hump's leading edge (also with \
+                            --envelope: an enveloped run starts at t = -lead/V). The summary \
+                            includes the ISO 2631-1 comfort figures (a_w, crest factor, MTVV, VDV).\n\n\
                             Examples:\n  hump simulate --vehicle car --profile standard --speed 30\n  \
-                            hump simulate --vehicle truck --profile case3 --speed 50 --csv > crossing.csv"
+                            hump simulate --vehicle truck --profile case3 --speed 50 --csv > crossing.csv\n  \
+                            hump simulate --vehicle car --profile short-bump --speed 40 --contact unilateral --envelope disc --tire-radius 0.3"
     )]
     Simulate(simulate::SimulateArgs),
     /// Heights from string-gauge readings, with polynomial and Fourier (sine series) fits.

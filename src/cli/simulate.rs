@@ -236,8 +236,9 @@ fn summary(
     )?;
     writeln!(
         out,
-        "Minimum tire load           {:8.0} N front, {:.0} N rear",
-        r.min_tire_load_n[0], r.min_tire_load_n[1]
+        "Minimum tire load           {:>8} N front, {} N rear",
+        newtons(r.min_tire_load_n[0]),
+        newtons(r.min_tire_load_n[1])
     )?;
     match &r.liftoff {
         Some(l) => writeln!(
@@ -295,4 +296,15 @@ fn summary(
         cf.vdv_ms175
     )?;
     Ok(out)
+}
+
+/// A load in whole newtons; one that rounds to zero prints as 0, not −0 (the unilateral engine
+/// records loads of about ±1e-9 N at a switch).
+fn newtons(n: f64) -> String {
+    let s = format!("{n:.0}");
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
 }
