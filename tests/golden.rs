@@ -13,7 +13,11 @@ fn native_sweep_matches_the_golden_file() {
     if std::env::var_os("HUMP_BLESS").is_some() {
         std::fs::write(FILE, serde_json::to_string_pretty(&now).unwrap()).unwrap();
     }
-    let stored: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(FILE).unwrap()).unwrap();
+    let stored: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(FILE).unwrap()).unwrap();
     let d = golden::max_rel_diff(&now, &stored).unwrap();
-    assert!(d < 1e-9, "native sweep differs from {FILE} by {d:e} (relative)");
+    assert!(
+        d < 1e-9,
+        "native sweep differs from {FILE} by {d:e} (relative)"
+    );
 }

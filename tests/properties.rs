@@ -11,18 +11,27 @@ use proptest::prelude::*;
 /// A car or truck whose every parameter is its preset times a factor in [0.5, 2] (offsets may
 /// change sign through a small shift), so every generated vehicle is valid.
 fn vehicle() -> impl Strategy<Value = Vehicle> {
-    (any::<bool>(), prop::collection::vec(0.5f64..2.0, 28), -0.5f64..0.5).prop_map(|(car, f, shift)| {
-        let base = if car { Vehicle::Car(HalfCar::default()) } else { Vehicle::Truck(HalfTruck::default()) };
-        let mut v = base.clone();
-        for (i, info) in base.parameters().iter().enumerate() {
-            let value = match info.range {
-                hump::model::Range::Any => info.default + shift,
-                _ => info.default * f[i % f.len()],
+    (
+        any::<bool>(),
+        prop::collection::vec(0.5f64..2.0, 28),
+        -0.5f64..0.5,
+    )
+        .prop_map(|(car, f, shift)| {
+            let base = if car {
+                Vehicle::Car(HalfCar::default())
+            } else {
+                Vehicle::Truck(HalfTruck::default())
             };
-            v = v.with(info.key, value).expect("scaled values stay valid");
-        }
-        v
-    })
+            let mut v = base.clone();
+            for (i, info) in base.parameters().iter().enumerate() {
+                let value = match info.range {
+                    hump::model::Range::Any => info.default + shift,
+                    _ => info.default * f[i % f.len()],
+                };
+                v = v.with(info.key, value).expect("scaled values stay valid");
+            }
+            v
+        })
 }
 
 fn symmetric(m: &DMatrix<f64>) -> bool {
@@ -115,12 +124,20 @@ fn quasi_static_crossing_follows_the_road() {
     // At walking pace the body follows the road: the seat acceleration tends to that of the
     // road under it, V² h''(x) (closed form for the sinusoidal hump: H(2π/L)²/2·V²).
     let car = Evaluator::new(&Vehicle::preset("car").unwrap()).unwrap();
-    let p = Profile::Sinusoidal { length_m: 20.0, height_m: 0.05 };
+    let p = Profile::Sinusoidal {
+        length_m: 20.0,
+        height_m: 0.05,
+    };
     let v = 2.0 / 3.6;
     let r = car.report(&p, 2.0).unwrap();
     let road = 0.05 * (2.0 * std::f64::consts::PI / 20.0).powi(2) / 2.0 * v * v;
     // The body averages front and rear wheel inputs a wheelbase apart, so allow 10 %.
-    assert!((r.peak_seat_acc_ms2 / road - 1.0).abs() < 0.1, "{} vs {}", r.peak_seat_acc_ms2, road);
+    assert!(
+        (r.peak_seat_acc_ms2 / road - 1.0).abs() < 0.1,
+        "{} vs {}",
+        r.peak_seat_acc_ms2,
+        road
+    );
 }
 
 #[test]
@@ -129,12 +146,22 @@ fn clearance_is_static_on_flat_ground_and_shrinks_over_a_hump() {
     // A hump far shorter than the wheelbase at a crawl (the hump takes seconds to pass a wheel,
     // far longer than the body's 1 s period): the underbody passes over the crest with the
     // body level, so the smallest gap is h_gc − H.
-    let p = Profile::Sinusoidal { length_m: 0.5, height_m: 0.05 };
+    let p = Profile::Sinusoidal {
+        length_m: 0.5,
+        height_m: 0.05,
+    };
     let r = car.report(&p, 0.2).unwrap();
-    assert!((r.min_gap_m - (0.15 - 0.05)).abs() < 0.002, "{}", r.min_gap_m);
+    assert!(
+        (r.min_gap_m - (0.15 - 0.05)).abs() < 0.002,
+        "{}",
+        r.min_gap_m
+    );
     assert!(!r.underbody_contact);
     // A hump higher than the clearance grounds the car.
-    let p = Profile::Sinusoidal { length_m: 1.0, height_m: 0.2 };
+    let p = Profile::Sinusoidal {
+        length_m: 1.0,
+        height_m: 0.2,
+    };
     let r = car.report(&p, 3.0).unwrap();
     assert!(r.underbody_contact && r.min_gap_m < 0.0);
 }

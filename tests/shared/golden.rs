@@ -51,10 +51,15 @@ pub fn max_rel_diff(a: &Value, b: &Value) -> Result<f64, String> {
             if x.len() != y.len() {
                 return Err("different lengths".into());
             }
-            x.iter().zip(y).try_fold(0.0f64, |m, (v, w)| Ok(m.max(max_rel_diff(v, w)?)))
+            x.iter()
+                .zip(y)
+                .try_fold(0.0f64, |m, (v, w)| Ok(m.max(max_rel_diff(v, w)?)))
         }
         (Value::Number(x), Value::Number(y)) => {
-            let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
             Ok((x - y).abs() / x.abs().max(y.abs()).max(1e-12))
         }
         (Value::Null, Value::Null) => Ok(0.0),
