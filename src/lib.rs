@@ -18,6 +18,7 @@
 pub mod error;
 pub mod metrics;
 pub mod model;
+pub mod optim;
 pub mod profile;
 pub mod sim;
 
