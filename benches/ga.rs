@@ -1,1 +1,58 @@
-fn main() {}
+//! The paper-size GA run: NIND 30, MAXGEN 1000 (27,030 evaluations), 20 speeds, car and truck.
+//! Prints the figures (no harness): `cargo bench --bench ga`. `HUMP_BENCH_MAXGEN=N` shortens it.
+
+use std::time::Instant;
+
+use hump::metrics::Evaluator;
+use hump::model::Vehicle;
+use hump::optim::ga::{Ga, GaSettings};
+use hump::optim::objective::{HumpProblem, HumpSettings};
+use hump::optim::{run, Problem, Solver};
+use hump::profile::preset;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let car = Evaluator::new(&Vehicle::preset("car")?)?;
+    let truck = Evaluator::new(&Vehicle::preset("truck")?)?;
+    let problem = HumpProblem::new(HumpSettings::default(), car.clone(), truck)?;
+
+    // One seat_and_loads call.
+    let hump = preset("standard")?;
+    let n = 2000;
+    let t = Instant::now();
+    let mut acc = 0.0;
+    for i in 0..n {
+        acc += car.seat_and_loads(&hump, 5.0 + (i % 20) as f64 * 5.0)?.0;
+    }
+    let per_call = t.elapsed().as_secs_f64() / n as f64;
+    println!("seat_and_loads (car, standard hump): {:.2} µs per call (checksum {acc:.3})", per_call * 1e6);
+
+    // One objective evaluation (40 calls).
+    let x = [0.075, 0.0, 0.0, 0.0, 0.0, 4.0];
+    let m = 200;
+    let t = Instant::now();
+    for _ in 0..m {
+        problem.evaluate(&x)?;
+    }
+    let per_eval = t.elapsed().as_secs_f64() / m as f64;
+    println!("objective evaluation (20 speeds × 2 vehicles): {:.1} µs", per_eval * 1e6);
+
+    let maxgen = std::env::var("HUMP_BENCH_MAXGEN")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1000);
+    let ga = Ga::new(GaSettings {
+        maxgen,
+        ..GaSettings::default()
+    })?;
+    let t = Instant::now();
+    let state = run(&ga, &problem, ga.init(&problem, 1)?, &mut [])?;
+    let secs = t.elapsed().as_secs_f64();
+    let best = ga.best(&state);
+    println!(
+        "GA NIND 30, MAXGEN {maxgen}: {} evaluations in {secs:.2} s = {:.0} evaluations/s; best f {:.5} m/s²",
+        state.evaluations,
+        state.evaluations as f64 / secs,
+        best.objective
+    );
+    Ok(())
+}
