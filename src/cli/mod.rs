@@ -12,6 +12,7 @@ use clap::{Args, Parser, Subcommand};
 
 mod fit;
 mod input;
+mod optimize;
 mod simulate;
 mod sweep;
 mod table;
@@ -106,6 +107,19 @@ enum Command {
     /// Heights from string-gauge readings, with polynomial and Fourier (sine series) fits.
     #[command(after_help = fit::FIT_HELP)]
     Fit(fit::FitArgs),
+    /// Optimize a Fourier hump (paper eq. 6) with the paper's GA or differential evolution.
+    #[command(after_help = "Objective f in m/s². Lift-off speeds on 5..150 km/h.\n\n\
+                            Examples:\n  hump optimize --weights 1,1,1,1 --seed 1\n  \
+                            hump optimize --weights 3.5,3.5,1,1 --algorithm de --no-dip --json\n  \
+                            hump optimize --weights 2,1,2,1 --seed 7 --stop-after 100 --save-state run.json\n  \
+                            hump optimize --resume run.json")]
+    Optimize(optimize::OptimizeArgs),
+    /// GA against differential evolution over several seeds on the paper's three weight cases.
+    #[command(after_help = "Example:\n  hump compare --output docs/optimizer-comparison.md")]
+    Compare(optimize::CompareArgs),
+    /// The paper's three cases with its GA settings, beside its Table 5 (markdown).
+    #[command(after_help = "Example:\n  hump paper-check --output docs/paper-check.md")]
+    PaperCheck(optimize::PaperCheckArgs),
 }
 
 /// `--vehicle V`.
@@ -153,6 +167,9 @@ fn run(cli: Cli) -> CliResult<String> {
         Command::Sweep(a) => sweep::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Fit(a) => fit::run(&a),
+        Command::Optimize(a) => optimize::run_optimize(&a),
+        Command::Compare(a) => optimize::run_compare(&a),
+        Command::PaperCheck(a) => optimize::run_paper_check(&a),
     }
 }
 

@@ -1,0 +1,210 @@
+//! A whole run in one serialisable value: the problem's settings, the optimizer's settings and
+//! its state. The CLI's `--save-state` / `--resume` files and the page's stored runs are this.
+//!
+//! ```
+//! use hump::optim::{ga::GaSettings, objective::HumpSettings, saved::SavedRun, Sphere};
+//! let p = Sphere::new(vec![(-1.0, 1.0)], vec![0.5]);
+//! let mut run = SavedRun::new_ga(HumpSettings::default(),
+//!     GaSettings { maxgen: 4, ..GaSettings::default() }, &p, 1).unwrap();
+//! run.step(&p).unwrap();
+//! let text = serde_json::to_string(&run).unwrap();
+//! let back: SavedRun = serde_json::from_str(&text).unwrap();
+//! assert_eq!(back, run);
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use super::de::{De, DeSettings, DeState};
+use super::ga::{Ga, GaSettings, GaState};
+use super::objective::HumpSettings;
+use super::{Best, GenerationReport, Observer, Problem, Solver};
+use crate::error::Result;
+
+/// The optimizer part of a saved run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "algorithm", rename_all = "snake_case")]
+pub enum RunState {
+    /// The paper's GA.
+    Ga {
+        /// Its settings.
+        settings: GaSettings,
+        /// Its state.
+        state: GaState,
+    },
+    /// Differential evolution.
+    De {
+        /// Its settings.
+        settings: DeSettings,
+        /// Its state.
+        state: DeState,
+    },
+}
+
+/// Problem settings plus optimizer settings and state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SavedRun {
+    /// File format version (1).
+    pub version: u32,
+    /// The hump problem's settings (the vehicles are the presets).
+    pub problem: HumpSettings,
+    /// The optimizer.
+    pub run: RunState,
+}
+
+impl SavedRun {
+    /// A fresh GA run (initial population evaluated).
+    pub fn new_ga<P: Problem + ?Sized>(
+        problem_settings: HumpSettings,
+        settings: GaSettings,
+        problem: &P,
+        seed: u64,
+    ) -> Result<SavedRun> {
+        let state = Ga::new(settings.clone())?.init(problem, seed)?;
+        Ok(SavedRun {
+            version: 1,
+            problem: problem_settings,
+            run: RunState::Ga { settings, state },
+        })
+    }
+
+    /// A fresh DE run (initial population evaluated).
+    pub fn new_de<P: Problem + ?Sized>(
+        problem_settings: HumpSettings,
+        settings: DeSettings,
+        problem: &P,
+        seed: u64,
+    ) -> Result<SavedRun> {
+        let state = De::new(settings.clone())?.init(problem, seed)?;
+        Ok(SavedRun {
+            version: 1,
+            problem: problem_settings,
+            run: RunState::De { settings, state },
+        })
+    }
+
+    /// Sets the generation limit (to extend or shorten a resumed run).
+    pub fn set_max_generations(&mut self, maxgen: usize) {
+        match &mut self.run {
+            RunState::Ga { settings, .. } => settings.maxgen = maxgen,
+            RunState::De { settings, .. } => settings.maxgen = maxgen,
+        }
+    }
+
+    /// Whether the stop rule holds.
+    pub fn finished(&self) -> bool {
+        match &self.run {
+            RunState::Ga { settings, state } => Ga::new(settings.clone())
+                .map(|g| g.finished(state))
+                .unwrap_or(true),
+            RunState::De { settings, state } => De::new(settings.clone())
+                .map(|d| d.finished(state))
+                .unwrap_or(true),
+        }
+    }
+
+    /// One generation (a no-op once finished). Returns the generation's report.
+    pub fn step<P: Problem + ?Sized>(&mut self, problem: &P) -> Result<GenerationReport> {
+        match &mut self.run {
+            RunState::Ga { settings, state } => {
+                let ga = Ga::new(settings.clone())?;
+                if !ga.finished(state) {
+                    *state = ga.next(problem, state.clone())?;
+                }
+                Ok(ga.report(state))
+            }
+            RunState::De { settings, state } => {
+                let de = De::new(settings.clone())?;
+                if !de.finished(state) {
+                    *state = de.next(problem, state.clone())?;
+                }
+                Ok(de.report(state))
+            }
+        }
+    }
+
+    /// Runs up to `max_steps` generations (None: to the stop rule), telling the observers.
+    pub fn run<P: Problem + ?Sized>(
+        &mut self,
+        problem: &P,
+        max_steps: Option<usize>,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<()> {
+        let mut done = 0;
+        if self.generation() == 0 {
+            let r = self.report();
+            observers.iter_mut().for_each(|o| o.observe(&r));
+        }
+        while !self.finished() && max_steps.is_none_or(|m| done < m) {
+            let r = self.step(problem)?;
+            observers.iter_mut().for_each(|o| o.observe(&r));
+            done += 1;
+        }
+        Ok(())
+    }
+
+    /// The latest report.
+    pub fn report(&self) -> GenerationReport {
+        match &self.run {
+            RunState::Ga { state, .. } => state.history.last().cloned(),
+            RunState::De { state, .. } => state.history.last().cloned(),
+        }
+        .unwrap_or(GenerationReport {
+            generation: 0,
+            evaluations: 0,
+            best_objective: f64::NAN,
+            best_violation: f64::NAN,
+            mean_feasible_objective: f64::NAN,
+            feasible: 0,
+        })
+    }
+
+    /// Generations completed.
+    pub fn generation(&self) -> usize {
+        match &self.run {
+            RunState::Ga { state, .. } => state.generation,
+            RunState::De { state, .. } => state.generation,
+        }
+    }
+
+    /// The seed the run started from.
+    pub fn seed(&self) -> u64 {
+        match &self.run {
+            RunState::Ga { state, .. } => state.seed,
+            RunState::De { state, .. } => state.seed,
+        }
+    }
+
+    /// Objective evaluations so far.
+    pub fn evaluations(&self) -> usize {
+        match &self.run {
+            RunState::Ga { state, .. } => state.evaluations,
+            RunState::De { state, .. } => state.evaluations,
+        }
+    }
+
+    /// Short algorithm name (`ga`, `de`).
+    pub fn algorithm(&self) -> &'static str {
+        match &self.run {
+            RunState::Ga { .. } => "ga",
+            RunState::De { .. } => "de",
+        }
+    }
+
+    /// Best objective per generation, from generation 0.
+    pub fn history(&self) -> Vec<f64> {
+        let h = match &self.run {
+            RunState::Ga { state, .. } => &state.history,
+            RunState::De { state, .. } => &state.history,
+        };
+        h.iter().map(|r| r.best_objective).collect()
+    }
+
+    /// The best individual so far.
+    pub fn best(&self) -> Result<Best> {
+        Ok(match &self.run {
+            RunState::Ga { settings, state } => Ga::new(settings.clone())?.best(state),
+            RunState::De { settings, state } => De::new(settings.clone())?.best(state),
+        })
+    }
+}
