@@ -24,7 +24,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         acc += car.seat_and_loads(&hump, 5.0 + (i % 20) as f64 * 5.0)?.0;
     }
     let per_call = t.elapsed().as_secs_f64() / n as f64;
-    println!("seat_and_loads (car, standard hump): {:.2} µs per call (checksum {acc:.3})", per_call * 1e6);
+    println!(
+        "seat_and_loads (car, standard hump): {:.2} µs per call (checksum {acc:.3})",
+        per_call * 1e6
+    );
 
     // One objective evaluation (40 calls).
     let x = [0.075, 0.0, 0.0, 0.0, 0.0, 4.0];
@@ -34,7 +37,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         problem.evaluate(&x)?;
     }
     let per_eval = t.elapsed().as_secs_f64() / m as f64;
-    println!("objective evaluation (20 speeds × 2 vehicles): {:.1} µs", per_eval * 1e6);
+    println!(
+        "objective evaluation (20 speeds × 2 vehicles): {:.1} µs",
+        per_eval * 1e6
+    );
 
     let maxgen = std::env::var("HUMP_BENCH_MAXGEN")
         .ok()

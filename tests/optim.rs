@@ -3,8 +3,7 @@
 
 use hump::optim::de::{De, DeSettings, DeState, Strategy};
 use hump::optim::ga::{
-    crossover_at, gray_decode, ranking, reinsert, sus_pointers, Chromosome, Ga, GaSettings,
-    GaState,
+    crossover_at, gray_decode, ranking, reinsert, sus_pointers, Chromosome, Ga, GaSettings, GaState,
 };
 use hump::optim::objective::{Constraints, HumpProblem, HumpSettings, UK_HEIGHT_ENVELOPE_M};
 use hump::optim::{run, BestHistory, Evaluation, Problem, Solver, Sphere};
@@ -94,7 +93,11 @@ fn crossover_cut_at_a_known_point() {
 fn reinsertion_keeps_the_best_parents() {
     let mut pop: Vec<Chromosome> = (0..5).map(|i| Chromosome(vec![i % 2 == 0; 3])).collect();
     let mut evals = vec![ev(5.0), ev(1.0), ev(4.0), ev(2.0), ev(3.0)];
-    let off = vec![Chromosome(bits("010")), Chromosome(bits("011")), Chromosome(bits("001"))];
+    let off = vec![
+        Chromosome(bits("010")),
+        Chromosome(bits("011")),
+        Chromosome(bits("001")),
+    ];
     let off_evals = vec![ev(9.0), ev(0.5), ev(7.0)];
     reinsert(&mut pop, &mut evals, off, off_evals);
     // The best NIND − NSel = 2 parents (f 1 at index 1, f 2 at index 3) survive; the worst three
@@ -197,7 +200,10 @@ fn ga_and_de_find_a_known_optimum() {
     let best = ga.best(&s);
     assert!(best.objective < 1e-3, "GA best {}", best.objective);
     assert_eq!(hist.best.len(), 201);
-    assert!(hist.best.windows(2).all(|w| w[1] <= w[0]), "elitism: best never worsens");
+    assert!(
+        hist.best.windows(2).all(|w| w[1] <= w[0]),
+        "elitism: best never worsens"
+    );
     let de = De::new(DeSettings {
         maxgen: 200,
         ..DeSettings::default()
@@ -308,7 +314,11 @@ fn objective_is_eq6_by_hand() {
         }
     }
     let f = 2.0 * s[0].sqrt() + s[1].sqrt() + 0.5 * s[2].sqrt() + 3.0 * s[3].sqrt();
-    assert!((e.objective - f).abs() < 1e-12 * f, "{} vs {f}", e.objective);
+    assert!(
+        (e.objective - f).abs() < 1e-12 * f,
+        "{} vs {f}",
+        e.objective
+    );
     assert_eq!(e.violation, 0.0);
 }
 
@@ -431,4 +441,87 @@ fn invalid_settings_are_errors_not_panics() {
     let problem = HumpProblem::with_presets(HumpSettings::default()).unwrap();
     assert!(problem.evaluate(&[0.1, 0.2]).is_err());
     assert!(serde_json::from_str::<Chromosome>("\"01x\"").is_err());
+}
+
+#[test]
+fn saved_run_round_trips_and_resumes_exactly() {
+    use hump::optim::saved::SavedRun;
+    let p = sphere();
+    let ga = GaSettings {
+        maxgen: 20,
+        preci: 20,
+        ..GaSettings::default()
+    };
+    let mut whole = SavedRun::new_ga(HumpSettings::default(), ga.clone(), &p, 77).unwrap();
+    whole.run(&p, None, &mut []).unwrap();
+    let mut part = SavedRun::new_ga(HumpSettings::default(), ga, &p, 77).unwrap();
+    part.run(&p, Some(7), &mut []).unwrap();
+    assert_eq!(part.generation(), 7);
+    let text = serde_json::to_string(&part).unwrap();
+    let mut back: SavedRun = serde_json::from_str(&text).unwrap();
+    back.run(&p, None, &mut []).unwrap();
+    assert_eq!(back, whole);
+}
+
+#[cfg(feature = "cli")]
+#[test]
+fn cli_optimize_json_keys_and_resume() {
+    use std::process::Command;
+    let exe = env!("CARGO_BIN_EXE_hump");
+    let dir = std::env::temp_dir().join(format!("hump-optim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let state = dir.join("state.json");
+    let base = [
+        "optimize",
+        "--weights",
+        "1,1,1,1",
+        "--population",
+        "8",
+        "--generations",
+        "6",
+        "--seed",
+        "5",
+        "--speeds",
+        "10:60:10",
+        "--log-every",
+        "0",
+        "--json",
+    ];
+    let whole = Command::new(exe).args(base).output().unwrap();
+    assert!(whole.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&whole.stdout).unwrap();
+    for key in [
+        "coefficients_m",
+        "length_m",
+        "objective",
+        "liftoff_speed_kmh",
+        "history",
+        "seed",
+        "evaluations",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["seed"], 5);
+    assert_eq!(v["evaluations"], 8 + 6 * 7);
+    assert_eq!(v["history"].as_array().unwrap().len(), 7);
+    assert!(v["liftoff_speed_kmh"].get("truck").is_some());
+    let s = state.to_str().unwrap();
+    let part = Command::new(exe)
+        .args(base)
+        .args(["--stop-after", "2", "--save-state", s])
+        .output()
+        .unwrap();
+    assert!(part.status.success());
+    let resumed = Command::new(exe)
+        .args(["optimize", "--resume", s, "--log-every", "0", "--json"])
+        .output()
+        .unwrap();
+    assert!(resumed.status.success());
+    assert_eq!(resumed.stdout, whole.stdout);
+    let bad = Command::new(exe)
+        .args(["optimize", "--weights", "1,x,1,1"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
 }

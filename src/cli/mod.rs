@@ -108,11 +108,13 @@ enum Command {
     #[command(after_help = fit::FIT_HELP)]
     Fit(fit::FitArgs),
     /// Optimize a Fourier hump (paper eq. 6) with the paper's GA or differential evolution.
-    #[command(after_help = "Objective f in m/s². Lift-off speeds on 5..150 km/h.\n\n\
+    #[command(
+        after_help = "Objective f in m/s². Lift-off speeds on 5..150 km/h.\n\n\
                             Examples:\n  hump optimize --weights 1,1,1,1 --seed 1\n  \
                             hump optimize --weights 3.5,3.5,1,1 --algorithm de --no-dip --json\n  \
                             hump optimize --weights 2,1,2,1 --seed 7 --stop-after 100 --save-state run.json\n  \
-                            hump optimize --resume run.json")]
+                            hump optimize --resume run.json"
+    )]
     Optimize(optimize::OptimizeArgs),
     /// GA against differential evolution over several seeds on the paper's three weight cases.
     #[command(after_help = "Example:\n  hump compare --output docs/optimizer-comparison.md")]

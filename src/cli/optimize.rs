@@ -143,7 +143,9 @@ fn settings_from(args: &OptimizeArgs) -> CliResult<HumpSettings> {
 }
 
 fn fmt_lift(v: Option<f64>) -> String {
-    v.map_or("none up to 150 km/h".to_string(), |s| format!("{s:.2} km/h"))
+    v.map_or("none up to 150 km/h".to_string(), |s| {
+        format!("{s:.2} km/h")
+    })
 }
 
 pub fn run_optimize(args: &OptimizeArgs) -> CliResult<String> {
@@ -188,10 +190,8 @@ pub fn run_optimize(args: &OptimizeArgs) -> CliResult<String> {
                     if let Some(n) = args.population {
                         d.np = n;
                         // Keep the GA's budget unless generations are given.
-                        d.maxgen = DeSettings::generations_for_budget(
-                            n,
-                            GaSettings::default().budget(),
-                        );
+                        d.maxgen =
+                            DeSettings::generations_for_budget(n, GaSettings::default().budget());
                     }
                     if let Some(n) = args.generations {
                         d.maxgen = n;
@@ -247,11 +247,7 @@ pub fn run_optimize(args: &OptimizeArgs) -> CliResult<String> {
         if drawn { " (drawn)" } else { "" }
     )?;
     let q = problem.settings().weights;
-    writeln!(
-        out,
-        "weights q = [{}, {}, {}, {}]",
-        q[0], q[1], q[2], q[3]
-    )?;
+    writeln!(out, "weights q = [{}, {}, {}, {}]", q[0], q[1], q[2], q[3])?;
     for (i, v) in a.iter().enumerate() {
         writeln!(out, "a{} = {:+.6} m", i + 1, v)?;
     }
@@ -270,9 +266,17 @@ pub fn run_optimize(args: &OptimizeArgs) -> CliResult<String> {
             best.violation
         )?;
     }
-    writeln!(out, "lift-off speed: car {}, truck {}", fmt_lift(lift_car), fmt_lift(lift_truck))?;
+    writeln!(
+        out,
+        "lift-off speed: car {}, truck {}",
+        fmt_lift(lift_car),
+        fmt_lift(lift_truck)
+    )?;
     if !saved.finished() {
-        writeln!(out, "(stopped before the generation limit; resume with --resume)")?;
+        writeln!(
+            out,
+            "(stopped before the generation limit; resume with --resume)"
+        )?;
     }
     writeln!(out, "\nconvergence (best f per generation):")?;
     let step = (history.len() / 20).max(1);

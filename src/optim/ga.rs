@@ -459,7 +459,10 @@ mod tests {
             (s.nind, s.maxgen, s.ggap, s.preci, s.acc),
             (30, 1000, 0.9, 24, 1e-20)
         );
-        assert_eq!((s.selective_pressure, s.crossover_rate, s.mutation_scale), (2.0, 0.7, 0.7));
+        assert_eq!(
+            (s.selective_pressure, s.crossover_rate, s.mutation_scale),
+            (2.0, 0.7, 0.7)
+        );
         assert_eq!(s.nsel(), 27);
         assert_eq!(s.budget(), 27_030);
     }
@@ -478,8 +481,14 @@ mod tests {
     #[test]
     fn sus_known_pointers() {
         // Cumulative 1, 3, 6, 10; 4 pointers at (0.5 + j)·2.5 = 1.25, 3.75, 6.25, 8.75.
-        assert_eq!(sus_pointers(&[1.0, 2.0, 3.0, 4.0], 4, 0.5), vec![1, 2, 3, 3]);
+        assert_eq!(
+            sus_pointers(&[1.0, 2.0, 3.0, 4.0], 4, 0.5),
+            vec![1, 2, 3, 3]
+        );
         // Offset 0: pointers 0, 2.5, 5, 7.5.
-        assert_eq!(sus_pointers(&[1.0, 2.0, 3.0, 4.0], 4, 0.0), vec![0, 1, 2, 3]);
+        assert_eq!(
+            sus_pointers(&[1.0, 2.0, 3.0, 4.0], 4, 0.0),
+            vec![0, 1, 2, 3]
+        );
     }
 }

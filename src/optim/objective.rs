@@ -239,7 +239,11 @@ impl HumpProblem {
         .fold(0.0_f64, f64::max);
         let top = settings.speeds_kmh.iter().cloned().fold(0.0_f64, f64::max);
         let step = if settings.speeds_kmh.len() > 1 {
-            (top - settings.speeds_kmh.iter().cloned().fold(f64::INFINITY, f64::min))
+            (top - settings
+                .speeds_kmh
+                .iter()
+                .cloned()
+                .fold(f64::INFINITY, f64::min))
                 / (settings.speeds_kmh.len() - 1) as f64
         } else {
             5.0

@@ -20,9 +20,10 @@ use super::objective::HumpSettings;
 use super::{Best, GenerationReport, Observer, Problem, Solver};
 use crate::error::Result;
 
-/// The optimizer part of a saved run.
+/// The optimizer part of a saved run (externally tagged: `{"ga": {…}}`; an internally tagged
+/// enum would buffer the ChaCha state, whose u128 position serde_json cannot buffer).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "algorithm", rename_all = "snake_case")]
+#[serde(rename_all = "snake_case")]
 pub enum RunState {
     /// The paper's GA.
     Ga {
