@@ -525,3 +525,16 @@ fn cli_optimize_json_keys_and_resume() {
     assert_eq!(bad.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn objective_is_even_in_the_coefficients() {
+    // The model is linear and p(v) is a peak of |acceleration|: a and −a give the same f.
+    let problem = HumpProblem::with_presets(HumpSettings::default()).unwrap();
+    let x = [0.06, 0.01, -0.004, 0.002, 0.001, 5.0];
+    let y = [-0.06, -0.01, 0.004, -0.002, -0.001, 5.0];
+    let (a, b) = (
+        problem.evaluate(&x).unwrap().objective,
+        problem.evaluate(&y).unwrap().objective,
+    );
+    assert!((a - b).abs() < 1e-9 * a, "{a} vs {b}");
+}

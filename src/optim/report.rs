@@ -187,7 +187,33 @@ pub fn comparison(
         de.maxgen,
         de.budget()
     );
-    let _ = writeln!(out, "- Seeds: {:?}.\n", settings.seeds);
+    let _ = writeln!(out, "- Seeds: {:?}.", settings.seeds);
+    if settings.ga.maxgen < 1000 {
+        let _ = writeln!(
+            out,
+            "- **Budget reduced** from the paper's MAXGEN 1000 (27,030 evaluations) to MAXGEN {} \
+             ({budget} evaluations) per run, to fit {} runs on a shared 2-core machine.",
+            settings.ga.maxgen,
+            2 * settings.seeds.len() * settings.cases.len()
+        );
+    }
+    let _ = writeln!(
+        out,
+        "- Reference: a flat road (no hump) scores f = (q3 + q4)·0.6 g, i.e. {}.\n",
+        settings
+            .cases
+            .iter()
+            .map(|q| format!(
+                "{:.4} for q = {}",
+                flat_road_objective(&HumpSettings {
+                    weights: *q,
+                    ..HumpSettings::default()
+                }),
+                weights_label(q)
+            ))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let _ = writeln!(
         out,
         "| q | algorithm | best f | mean f | sd | worst f | evaluations |\n| --- | --- | --- | --- | --- | --- | --- |"
@@ -325,6 +351,33 @@ fn figures(name: &str, profile: &Profile, problem: &HumpProblem) -> Result<HumpF
     })
 }
 
+/// f of a flat road (p = 0 everywhere): the desired values' RMS on each side, weighted.
+pub fn flat_road_objective(s: &HumpSettings) -> f64 {
+    let below = s
+        .speeds_kmh
+        .iter()
+        .filter(|&&v| v <= s.design_speed_kmh)
+        .count();
+    let above = s.speeds_kmh.len() - below;
+    let side = |n: usize, d: f64| if n == 0 { 0.0 } else { d.abs() };
+    (s.weights[0] + s.weights[1]) * side(below, s.desired_below_ms2)
+        + (s.weights[2] + s.weights[3]) * side(above, s.desired_above_ms2)
+}
+
+/// The hump of `x`, mirrored (a → −a, same f) when that removes more dip below the road.
+fn orient(problem: &HumpProblem, x: &[f64]) -> Result<Profile> {
+    let p = problem.profile(x)?;
+    let n = problem.settings().terms;
+    let mut y = x.to_vec();
+    y[..n].iter_mut().for_each(|a| *a = -*a);
+    let q = problem.profile(&y)?;
+    Ok(if q.stats().max_dip_m < p.stats().max_dip_m {
+        q
+    } else {
+        p
+    })
+}
+
 fn fmt_lift(v: Option<f64>) -> String {
     v.map_or("> 150".to_string(), |s| format!("{s:.1}"))
 }
@@ -400,6 +453,7 @@ pub fn paper_check(
     let mut ours = Vec::new();
     let mut theirs = Vec::new();
     let mut stds = Vec::new();
+    let mut flat = Vec::new();
     for (k, q) in PAPER_CASES.iter().enumerate() {
         let hs = HumpSettings {
             weights: *q,
@@ -418,7 +472,8 @@ pub fn paper_check(
             "case {}: f {:.5} after {} evaluations",
             TABLE5[k].0, o.best.objective, o.evaluations
         ));
-        let p = problem.profile(&o.best.x)?;
+        let p = orient(&problem, &o.best.x)?;
+        flat.push(flat_road_objective(problem.settings()));
         ours.push(figures(
             &format!("ours, case {}", TABLE5[k].0),
             &p,
@@ -475,6 +530,40 @@ pub fn paper_check(
                 f.objective
             );
         }
+    }
+    let _ = writeln!(
+        out,
+        "\nThe seat-acceleration objective is even in the coefficients (the model is linear and \
+         p(v) is a peak of an absolute value, so a and −a give the same f); where the GA returned \
+         a trench (a_1 < 0) the table shows the mirrored hump, which has the same f. Lift-off \
+         speeds are those of the shape shown.\n"
+    );
+    let _ = writeln!(
+        out,
+        "A flat road (no hump, p = 0 at every speed) scores f = (q3 + q4)·0.6 g: {}. An optimum \
+         at or near that value means that with our vehicles any hump costs more below 30 km/h than \
+         it gains above.\n",
+        (0..3)
+            .map(|k| format!(
+                "case {} {:.4} (ours {:.4})",
+                TABLE5[k].0, flat[k], ours[k].objective
+            ))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let degenerate: Vec<&str> = ours
+        .iter()
+        .enumerate()
+        .filter(|(k, f)| f.height_m < 0.005 || f.objective >= flat[*k] - 1e-3)
+        .map(|(k, _)| TABLE5[k].0)
+        .collect();
+    if !degenerate.is_empty() {
+        let _ = writeln!(
+            out,
+            "**Degenerate optimum (practically no hump) in case(s) {}**: claims about those \
+             cases' shapes and lift-off speeds hold trivially and say nothing about the paper.\n",
+            degenerate.join(", ")
+        );
     }
     let std = &stds[0];
     let lift = |v: Option<f64>| v.unwrap_or(f64::INFINITY);
