@@ -10,6 +10,17 @@ use hump::optim::objective::{HumpProblem, HumpSettings};
 use hump::optim::{run, Problem, Solver};
 use hump::profile::preset;
 
+/// CPU seconds of this process (user + system) from /proc/self/stat, where there is one: the
+/// machine is shared, so wall time alone overstates the cost.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let car = Evaluator::new(&Vehicle::preset("car")?)?;
     let truck = Evaluator::new(&Vehicle::preset("truck")?)?;
@@ -50,9 +61,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         maxgen,
         ..GaSettings::default()
     })?;
+    let cpu0 = cpu_seconds();
     let t = Instant::now();
     let state = run(&ga, &problem, ga.init(&problem, 1)?, &mut [])?;
     let secs = t.elapsed().as_secs_f64();
+    let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| b - a);
     let best = ga.best(&state);
     println!(
         "GA NIND 30, MAXGEN {maxgen}: {} evaluations in {secs:.2} s = {:.0} evaluations/s; best f {:.5} m/s²",
@@ -60,5 +73,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         state.evaluations as f64 / secs,
         best.objective
     );
+    if let Some(c) = cpu {
+        println!(
+            "  CPU time {c:.2} s = {:.0} evaluations per CPU second (wall time includes waiting \
+             for a shared core)",
+            state.evaluations as f64 / c
+        );
+    }
     Ok(())
 }
