@@ -213,6 +213,11 @@ pub fn run_optimize(args: &OptimizeArgs) -> CliResult<String> {
             .map_err(|e| CliError::new(format!("cannot write `{path}`: {e}")))?;
     }
     let best = saved.best()?;
+    if best.x.len() != problem.settings().terms + 1 || !best.objective.is_finite() {
+        return Err(CliError::new(
+            "the state file's population does not fit its problem settings",
+        ));
+    }
     let profile = problem.profile(&best.x)?;
     let [lift_car, lift_truck] = problem.liftoff_speeds(&profile)?;
     let n = problem.settings().terms;

@@ -193,7 +193,7 @@ impl Observer for BestHistory {
     }
 }
 
-/// Calls a closure every `n`-th generation (and on the last one the run reports).
+/// Calls a closure on every `n`-th generation (generation numbers divisible by `n`).
 pub struct Every<F: FnMut(&GenerationReport)> {
     /// Period in generations (≥ 1).
     pub n: usize,
