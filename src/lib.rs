@@ -21,6 +21,7 @@ pub mod chart;
 pub mod error;
 pub mod metrics;
 pub mod model;
+pub mod optim;
 pub mod profile;
 pub mod sim;
 
