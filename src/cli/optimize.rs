@@ -8,7 +8,9 @@ use hump::metrics::Evaluator;
 use hump::model::Vehicle;
 use hump::optim::de::DeSettings;
 use hump::optim::ga::GaSettings;
-use hump::optim::objective::{Constraints, HumpProblem, HumpSettings, UK_HEIGHT_ENVELOPE_M};
+use hump::optim::objective::{
+    ComfortMetric, Constraints, HumpProblem, HumpSettings, UK_HEIGHT_ENVELOPE_M,
+};
 use hump::optim::report::{self, ComparisonSettings, PaperCheckSettings};
 use hump::optim::saved::SavedRun;
 use hump::optim::{GenerationReport, Observer};
@@ -22,6 +24,17 @@ pub enum AlgorithmArg {
     Ga,
     /// Differential evolution, DE/rand/1/bin.
     De,
+}
+
+/// The comfort figure of `--metric`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MetricArg {
+    /// Peak |seat acceleration| (paper eq. 6).
+    Peak,
+    /// ISO 2631-1 MTVV.
+    Mtvv,
+    /// ISO 2631-1 VDV.
+    Vdv,
 }
 
 #[derive(Args, Debug)]
@@ -51,6 +64,11 @@ pub struct OptimizeArgs {
     /// Number of sine terms N.
     #[arg(long, value_name = "N", default_value_t = 5)]
     terms: usize,
+    /// Per-speed comfort figure of the objective: the paper's peak seat acceleration, or the
+    /// ISO 2631-1 MTVV (m/s²) or VDV (m/s^1.75) of the Wk-weighted seat acceleration (both
+    /// need a full simulation per speed: about 30 times slower).
+    #[arg(long, value_enum, default_value = "peak")]
+    metric: MetricArg,
     /// Constraint: the hump may not dip below the road.
     #[arg(long)]
     no_dip: bool,
@@ -129,6 +147,11 @@ fn settings_from(args: &OptimizeArgs) -> CliResult<HumpSettings> {
         design_speed_kmh: args.design_speed,
         speeds_kmh: input::speeds(&args.speeds)?,
         terms: args.terms,
+        comfort: match args.metric {
+            MetricArg::Peak => ComfortMetric::PeakSeatAcceleration,
+            MetricArg::Mtvv => ComfortMetric::IsoMtvv,
+            MetricArg::Vdv => ComfortMetric::IsoVdv,
+        },
         constraints: Constraints {
             no_dip: args.no_dip,
             height_envelope_m: args.height_envelope.then_some(UK_HEIGHT_ENVELOPE_M),

@@ -33,18 +33,44 @@ pub enum ComfortMetric {
     /// max_t |z̈_seat(t)|, m/s² (the paper's figure).
     #[default]
     PeakSeatAcceleration,
+    /// ISO 2631-1 maximum transient vibration value of the Wk-weighted seat acceleration
+    /// (running RMS, τ = 1 s), m/s². Needs a full crossing per speed (general engine), so a
+    /// run is about 30× slower than with the peak.
+    IsoMtvv,
+    /// ISO 2631-1 vibration dose value of the Wk-weighted seat acceleration, m/s^1.75
+    /// (compare it with the desired values in those units).
+    IsoVdv,
 }
 
 impl ComfortMetric {
     /// The figure (m/s²) and the smallest front and rear tire loads (N) of one crossing.
+    /// The tire loads are NaN when `need_loads` is false and the figure does not give them
+    /// for free (the seat-only closed form is about twice as fast).
     pub fn evaluate(
         &self,
         evaluator: &Evaluator,
         profile: &Profile,
         speed_kmh: f64,
+        need_loads: bool,
     ) -> Result<(f64, [f64; 2])> {
         match self {
-            ComfortMetric::PeakSeatAcceleration => evaluator.seat_and_loads(profile, speed_kmh),
+            ComfortMetric::PeakSeatAcceleration if need_loads => {
+                evaluator.seat_and_loads(profile, speed_kmh)
+            }
+            ComfortMetric::PeakSeatAcceleration => {
+                Ok((evaluator.peak_seat(profile, speed_kmh)?, [f64::NAN; 2]))
+            }
+            ComfortMetric::IsoMtvv | ComfortMetric::IsoVdv => {
+                let crossing = evaluator.crossing(profile, speed_kmh)?;
+                let c = crate::metrics::comfort::comfort(&crossing);
+                let r = evaluator.report_of(&crossing);
+                let figure = if *self == ComfortMetric::IsoMtvv {
+                    c.mtvv_ms2
+                } else {
+                    c.vdv_ms175
+                };
+                Ok((figure, r.min_tire_load_n))
+            }
         }
     }
 }
@@ -350,8 +376,12 @@ impl HumpProblem {
         let mut sums = [0.0; 4];
         let mut counts = [0usize; 2];
         for &v in &s.speeds_kmh {
-            let (pc, lc) = s.comfort.evaluate(&self.car, profile, v)?;
-            let (pt, lt) = s.comfort.evaluate(&self.truck, profile, v)?;
+            let (pc, lc) =
+                s.comfort
+                    .evaluate(&self.car, profile, v, c.min_liftoff_car_kmh.is_some())?;
+            let (pt, lt) =
+                s.comfort
+                    .evaluate(&self.truck, profile, v, c.min_liftoff_truck_kmh.is_some())?;
             let above = v > s.design_speed_kmh;
             let d = if above {
                 s.desired_above_ms2
