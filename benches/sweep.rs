@@ -33,37 +33,60 @@ fn main() {
     let truck = Evaluator::new(&Vehicle::preset("truck").expect("preset")).expect("truck");
     let hump = preset("case1").expect("preset");
     let grid = speed_grid(5.0, 100.0, 5.0).expect("grid");
-    time("objective sweep: car + truck, 20 speeds, peak seat acceleration", 200, || {
-        for ev in [&car, &truck] {
-            for &s in &grid {
-                let r = ev.peak_seat(black_box(&hump), s).expect("eval");
-                black_box(r);
+    time(
+        "objective sweep: car + truck, 20 speeds, peak seat acceleration",
+        200,
+        || {
+            for ev in [&car, &truck] {
+                for &s in &grid {
+                    let r = ev.peak_seat(black_box(&hump), s).expect("eval");
+                    black_box(r);
+                }
             }
-        }
-    });
-    time("constrained objective: car + truck, 20 speeds, seat + tire loads", 200, || {
-        for ev in [&car, &truck] {
-            for &s in &grid {
-                black_box(ev.seat_and_loads(black_box(&hump), s).expect("eval"));
+        },
+    );
+    time(
+        "constrained objective: car + truck, 20 speeds, seat + tire loads",
+        200,
+        || {
+            for ev in [&car, &truck] {
+                for &s in &grid {
+                    black_box(ev.seat_and_loads(black_box(&hump), s).expect("eval"));
+                }
             }
-        }
-    });
-    time("full report sweep: car + truck, 20 speeds, every figure + gap", 50, || {
-        for ev in [&car, &truck] {
-            black_box(ev.sweep(black_box(&hump), &grid).expect("sweep"));
-        }
-    });
+        },
+    );
+    time(
+        "full report sweep: car + truck, 20 speeds, every figure + gap",
+        50,
+        || {
+            for ev in [&car, &truck] {
+                black_box(ev.sweep(black_box(&hump), &grid).expect("sweep"));
+            }
+        },
+    );
     let page = speed_grid(5.0, 120.0, 1.0).expect("grid");
-    time("page sweep: car + truck, 116 speeds, every figure + gap", 10, || {
-        for ev in [&car, &truck] {
-            black_box(ev.sweep(black_box(&hump), &page).expect("sweep"));
-        }
-    });
+    time(
+        "page sweep: car + truck, 116 speeds, every figure + gap",
+        10,
+        || {
+            for ev in [&car, &truck] {
+                black_box(ev.sweep(black_box(&hump), &page).expect("sweep"));
+            }
+        },
+    );
     let std_hump = preset("round-top").expect("preset");
-    time("general engine: car + truck, 20 speeds (round-top arc)", 3, || {
-        for ev in [&car, &truck] {
-            black_box(ev.sweep(black_box(&std_hump), &grid).expect("sweep"));
-        }
-    });
-    println!("(machine: {} logical cores)", std::thread::available_parallelism().map_or(0, |n| n.get()));
+    time(
+        "general engine: car + truck, 20 speeds (round-top arc)",
+        3,
+        || {
+            for ev in [&car, &truck] {
+                black_box(ev.sweep(black_box(&std_hump), &grid).expect("sweep"));
+            }
+        },
+    );
+    println!(
+        "(machine: {} logical cores)",
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
 }

@@ -40,11 +40,21 @@ fn check_vehicle(name: &str, speeds: &[f64]) {
             for i in 0..2 {
                 let w = ev.model().static_loads_n[i];
                 let e = (report.min_tire_load_n[i] - r.min_load[i]).abs() / w;
-                assert!(e < 0.01, "{name} {} {s} km/h tire {i}: {} vs {}", p.name, report.min_tire_load_n[i], r.min_load[i]);
+                assert!(
+                    e < 0.01,
+                    "{name} {} {s} km/h tire {i}: {} vs {}",
+                    p.name,
+                    report.min_tire_load_n[i],
+                    r.min_load[i]
+                );
             }
         }
     }
-    println!("{name}: worst seat-acceleration error {:.4} % ({})", 100.0 * worst.0, worst.1);
+    println!(
+        "{name}: worst seat-acceleration error {:.4} % ({})",
+        100.0 * worst.0,
+        worst.1
+    );
 }
 
 #[test]

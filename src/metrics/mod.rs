@@ -207,7 +207,12 @@ impl Evaluator {
 
     /// The figures `want` asks for at one speed (those not computed are NaN). The general
     /// engine computes everything whatever `want` says.
-    pub fn report_with(&self, profile: &Profile, speed_kmh: f64, want: Want) -> Result<CrossingReport> {
+    pub fn report_with(
+        &self,
+        profile: &Profile,
+        speed_kmh: f64,
+        want: Want,
+    ) -> Result<CrossingReport> {
         let ex = self.extremes(profile, speed_kmh, want)?;
         Ok(self.to_report(&ex, speed_kmh))
     }

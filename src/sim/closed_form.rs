@@ -273,9 +273,20 @@ impl Modal {
     /// taken every `dt` seconds at most (less when the vehicle's or the road's highest frequency
     /// needs it: at least 8 samples per period); every local extreme within 15 % of the largest
     /// sampled one is then refined by Newton's method on the exact closed form.
-    pub fn extremes(&self, h: &Harmonics, profile: &Profile, v: f64, dt: f64, want: Want) -> Result<Extremes> {
+    pub fn extremes(
+        &self,
+        h: &Harmonics,
+        profile: &Profile,
+        v: f64,
+        dt: f64,
+        want: Want,
+    ) -> Result<Extremes> {
         if !(v.is_finite() && v > 0.0) {
-            return Err(Error::invalid("speed", v * 3.6, "must be a finite speed > 0 km/h"));
+            return Err(Error::invalid(
+                "speed",
+                v * 3.6,
+                "must be a finite speed > 0 km/h",
+            ));
         }
         crate::error::positive("dt", dt)?;
         let ns = self.lambda.len();
@@ -353,7 +364,11 @@ impl Modal {
             if tb <= ta {
                 continue;
             }
-            let mid = if tb.is_finite() { 0.5 * (ta + tb) } else { ta + 1.0 };
+            let mid = if tb.is_finite() {
+                0.5 * (ta + tb)
+            } else {
+                ta + 1.0
+            };
             let active = [mid < t_hump, mid >= tau && mid < rear_exit];
             for r in 0..nr {
                 ph[r] = C64::from_polar(1.0, om[r] * ta);
@@ -385,9 +400,19 @@ impl Modal {
                     }
                 }
             }
-            segs.push(Segment { ta, tb, forced: active[0] || active[1], eta: eta.clone(), coef });
+            segs.push(Segment {
+                ta,
+                tb,
+                forced: active[0] || active[1],
+                eta: eta.clone(),
+                coef,
+            });
         }
-        let ub = if want == Want::All { Some(Underbody::new(&self.ss, profile)) } else { None };
+        let ub = if want == Want::All {
+            Some(Underbody::new(&self.ss, profile))
+        } else {
+            None
+        };
         let zi = probes.iter().position(|&p| p == probe::CHASSIS_Z);
         let ti = probes.iter().position(|&p| p == probe::CHASSIS_THETA);
         // Phasors: per probe, the modes (weight and free state folded in) then the harmonics
@@ -434,7 +459,11 @@ impl Modal {
                 for r in 0..nr {
                     let z = C64::from_polar(1.0, om[r] * t);
                     for pi in 0..np {
-                        let c = if seg.forced { seg.coef[pi * nr + r] * z } else { c0 };
+                        let c = if seg.forced {
+                            seg.coef[pi * nr + r] * z
+                        } else {
+                            c0
+                        };
                         pre[pi * nph + nu + r] = c.re;
                         pim[pi * nph + nu + r] = c.im;
                     }
@@ -461,10 +490,17 @@ impl Modal {
                         ex.min[p] = sum;
                     }
                     // A local extreme at the previous sample becomes a candidate.
-                    if y1.abs() >= y2.abs() && y1.abs() >= sum.abs() && y1.abs() >= 0.85 * ex.abs_max[p] {
+                    if y1.abs() >= y2.abs()
+                        && y1.abs() >= sum.abs()
+                        && y1.abs() >= 0.85 * ex.abs_max[p]
+                    {
                         cands.push((pi, si, prev_t[1], false, y1));
                     }
-                    if is_load(p) && y1 <= y2 && y1 <= sum && y1 <= ex.min[p] + 0.15 * (offsets[pi] - ex.min[p]).abs() + 1e-9 {
+                    if is_load(p)
+                        && y1 <= y2
+                        && y1 <= sum
+                        && y1 <= ex.min[p] + 0.15 * (offsets[pi] - ex.min[p]).abs() + 1e-9
+                    {
                         cands.push((pi, si, prev_t[1], true, y1));
                     }
                     last[pi] = (y1, sum);
@@ -494,7 +530,10 @@ impl Modal {
                     set(tj, &mut pre, &mut pim);
                 } else {
                     for pi in 0..np {
-                        let (re, im) = (&mut pre[pi * nph..(pi + 1) * nph], &mut pim[pi * nph..(pi + 1) * nph]);
+                        let (re, im) = (
+                            &mut pre[pi * nph..(pi + 1) * nph],
+                            &mut pim[pi * nph..(pi + 1) * nph],
+                        );
                         for i in 0..nph {
                             let (a, b) = (re[i], im[i]);
                             re[i] = a * mul_re[i] - b * mul_im[i];
@@ -519,7 +558,8 @@ impl Modal {
                             .sum();
                         let off = offsets[pi];
                         let tiny = bound < 1e-12 * (1.0 + ex.abs_max[p]);
-                        (off.abs() + bound <= ex.abs_max[p] || tiny) && (off - bound >= ex.min[p] || tiny)
+                        (off.abs() + bound <= ex.abs_max[p] || tiny)
+                            && (off - bound >= ex.min[p] || tiny)
                     });
                     if done || tj > rear_exit + 120.0 {
                         break;
@@ -586,13 +626,13 @@ impl Modal {
                 ex.abs_max[p] = best.abs();
             }
         }
-        for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR].into_iter().enumerate() {
+        for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR]
+            .into_iter()
+            .enumerate()
+        {
             if probes.contains(&p) && ex.liftoff_s[w].is_none() && ex.min[p] <= 0.0 {
                 // Refined below zero between samples: take the nearest candidate's time.
-                ex.liftoff_s[w] = cands
-                    .iter()
-                    .find(|c| c.3 && probes[c.0] == p)
-                    .map(|c| c.2);
+                ex.liftoff_s[w] = cands.iter().find(|c| c.3 && probes[c.0] == p).map(|c| c.2);
             }
         }
         for p in 0..probe::COUNT {

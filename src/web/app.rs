@@ -58,6 +58,8 @@ struct App {
     needs_compute: bool,
     refs_stale: bool,
     compute_ms: Vec<f64>,
+    /// Milliseconds of each part of the recent frames, by name (the benchmark's breakdown).
+    phases: Vec<(&'static str, Vec<f64>)>,
     persist_timer: Option<i32>,
 }
 
@@ -510,8 +512,30 @@ impl App {
             needs_compute: true,
             refs_stale: true,
             compute_ms: Vec::new(),
+            phases: Vec::new(),
             persist_timer: None,
         })
+    }
+
+    /// Adds one measurement of the part `name` (ms) to the breakdown.
+    fn record(&mut self, name: &'static str, ms: f64) {
+        match self.phases.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, v)) => {
+                if v.len() >= 500 {
+                    v.remove(0);
+                }
+                v.push(ms);
+            }
+            None => self.phases.push((name, vec![ms])),
+        }
+    }
+
+    /// Runs `f` and records its time under `name`.
+    fn timed<R>(&mut self, name: &'static str, f: impl FnOnce(&mut App) -> R) -> R {
+        let t0 = dom::now_ms();
+        let r = f(self);
+        self.record(name, dom::now_ms() - t0);
+        r
     }
 
     fn vehicle(&self, k: usize) -> &Vehicle {
@@ -886,18 +910,27 @@ impl App {
 
     fn compute(&mut self) -> Result<(), String> {
         let speeds = self.speeds()?;
-        let p = &self.design.profile;
-        let sweeps = [
-            self.ev[0].sweep(p, &speeds).map_err(|e| e.to_string())?,
-            self.ev[1].sweep(p, &speeds).map_err(|e| e.to_string())?,
-        ];
+        let p = self.design.profile.clone();
+        let mut sweeps = Vec::with_capacity(2);
+        for k in 0..2 {
+            let name = ["sweep car", "sweep truck"][k];
+            let s = self.timed(name, |app| app.ev[k].sweep(&p, &speeds));
+            sweeps.push(s.map_err(|e| e.to_string())?);
+        }
         for (k, sweep) in sweeps.iter().enumerate() {
-            self.liftoff[k] = self.ev[k]
-                .liftoff_speed_from_sweep(p, sweep, 0.05)
+            let name = ["lift-off car", "lift-off truck"][k];
+            self.liftoff[k] = self
+                .timed(name, |app| {
+                    app.ev[k].liftoff_speed_from_sweep(&p, sweep, 0.05)
+                })
                 .map_err(|e| e.to_string())?;
         }
-        self.sweeps = Some(sweeps);
+        let [a, b]: [SpeedSweep; 2] = sweeps
+            .try_into()
+            .map_err(|_| "two sweeps expected".to_string())?;
+        self.sweeps = Some([a, b]);
         if self.refs_stale {
+            let t0 = dom::now_ms();
             self.refs_stale = false;
             self.ref_sweeps.clear();
             let mut refs: Vec<(String, Profile)> = Vec::new();
@@ -916,13 +949,12 @@ impl App {
                     .map_err(|e| e.to_string())?;
                 self.ref_sweeps.push((label, [a, b]));
             }
+            self.record("reference sweeps", dom::now_ms() - t0);
         }
         let v = self.design.settings.crossing_kmh;
-        let crossings = [
-            self.ev[0].crossing(p, v).map_err(|e| e.to_string())?,
-            self.ev[1].crossing(p, v).map_err(|e| e.to_string())?,
-        ];
-        self.crossings = Some(crossings);
+        let a = self.timed("crossing car", |app| app.ev[0].crossing(&p, v));
+        let b = self.timed("crossing truck", |app| app.ev[1].crossing(&p, v));
+        self.crossings = Some([a.map_err(|e| e.to_string())?, b.map_err(|e| e.to_string())?]);
         let end = self.crossing_end();
         if self.anim_t > end {
             self.anim_t = 0.0;
@@ -932,14 +964,14 @@ impl App {
 
     fn draw_all(&mut self) {
         let mut errors = Vec::new();
-        if let Err(e) = self.draw_profile() {
+        if let Err(e) = self.timed("draw profile", |app| app.draw_profile()) {
             errors.push(e);
         }
-        if let Err(e) = self.draw_sweep() {
+        if let Err(e) = self.timed("draw sweep", |app| app.draw_sweep()) {
             errors.push(e);
         }
-        self.draw_numbers();
-        self.draw_crossing();
+        self.timed("numbers", |app| app.draw_numbers());
+        self.draw_crossing_timed();
         if !errors.is_empty() {
             message(&errors.join("; "));
         }
@@ -1083,7 +1115,18 @@ impl App {
         }
     }
 
+    /// The side view and the time histories, timed separately.
+    fn draw_crossing_timed(&mut self) {
+        self.timed("draw animation", |app| app.draw_animation());
+        self.timed("draw histories", |app| app.draw_histories());
+    }
+
     fn draw_crossing(&self) {
+        self.draw_animation();
+        self.draw_histories();
+    }
+
+    fn draw_animation(&self) {
         let Some(cr) = &self.crossings else { return };
         let t = self.anim_t;
         set_text("time-readout", &format!("{t:.2} s"));
@@ -1125,6 +1168,11 @@ impl App {
                 message(&e);
             }
         }
+    }
+
+    fn draw_histories(&self) {
+        let Some(cr) = &self.crossings else { return };
+        let t = self.anim_t;
         if let Some(c) = canvas("history-chart", 0.62, 480) {
             let wide = c.width() >= 700;
             let r = draw_on(&c, |area| {
@@ -1557,7 +1605,10 @@ pub fn bench_promise(steps: u32) -> js_sys::Promise {
         let slider = by_id::<HtmlInputElement>("a1").ok_or("no slider a1 on this page")?;
         let original = slider.value();
         let start: f64 = original.parse().unwrap_or(5.0);
-        with_app(|app| app.compute_ms.clear());
+        with_app(|app| {
+            app.compute_ms.clear();
+            app.phases.clear();
+        });
         let mut times = Vec::with_capacity(steps as usize);
         wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
         for i in 0..steps.max(1) {
@@ -1597,6 +1648,23 @@ pub fn bench_promise(steps: u32) -> js_sys::Promise {
         set("max_ms", times.last().copied().unwrap_or(f64::NAN));
         set("compute_p50_ms", percentile(&compute, 0.5));
         set("compute_p95_ms", percentile(&compute, 0.95));
+        // Per part of the frame: "p50 / p95 ms (n runs)".
+        let breakdown = js_sys::Object::new();
+        for (name, mut v) in with_app(|app| app.phases.clone()).unwrap_or_default() {
+            v.sort_by(f64::total_cmp);
+            let text = format!(
+                "{:.2} / {:.2} ms ({} runs)",
+                percentile(&v, 0.5),
+                percentile(&v, 0.95),
+                v.len()
+            );
+            let _ = js_sys::Reflect::set(
+                &breakdown,
+                &JsValue::from_str(name),
+                &JsValue::from_str(&text),
+            );
+        }
+        let _ = js_sys::Reflect::set(&out, &JsValue::from_str("breakdown"), &breakdown);
         Ok(out.into())
     })
 }

@@ -16,16 +16,29 @@ pub struct Reference {
 }
 
 fn mat_vec(m: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
-    m.iter().map(|r| r.iter().zip(v).map(|(a, b)| a * b).sum()).collect()
+    m.iter()
+        .map(|r| r.iter().zip(v).map(|(a, b)| a * b).sum())
+        .collect()
 }
 
 /// Integrates a crossing at speed v (m/s) to `t_end` with relative/absolute tolerance `tol`,
 /// recording on a grid of spacing `out_dt`.
-pub fn reference(model: &VehicleModel, profile: &Profile, v: f64, t_end: f64, tol: f64, out_dt: f64) -> Reference {
+pub fn reference(
+    model: &VehicleModel,
+    profile: &Profile,
+    v: f64,
+    t_end: f64,
+    tol: f64,
+    out_dt: f64,
+) -> Reference {
     let a = &model.asm;
     let n = a.dofs();
-    let k: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| a.stiffness[(i, j)]).collect()).collect();
-    let c: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| a.damping[(i, j)]).collect()).collect();
+    let k: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| a.stiffness[(i, j)]).collect())
+        .collect();
+    let c: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| a.damping[(i, j)]).collect())
+        .collect();
     let m: Vec<f64> = a.mass.iter().copied().collect();
     let tires: Vec<(usize, f64, f64, f64)> = model
         .layout
@@ -64,13 +77,22 @@ pub fn reference(model: &VehicleModel, profile: &Profile, v: f64, t_end: f64, to
     };
     // Breakpoints: wheel entries and exits.
     let l = profile.length();
-    let mut cuts: Vec<f64> = tires.iter().flat_map(|&(_, _, _, lag)| [lag, lag + l / v]).collect();
+    let mut cuts: Vec<f64> = tires
+        .iter()
+        .flat_map(|&(_, _, _, lag)| [lag, lag + l / v])
+        .collect();
     cuts.push(t_end);
     cuts.retain(|&c| c > 0.0 && c <= t_end);
     cuts.sort_by(f64::total_cmp);
     let mut y = vec![0.0; 2 * n];
     let mut t = 0.0;
-    let mut out = Reference { t: vec![], seat_acc: vec![], loads: [vec![], vec![]], peak_seat_acc: 0.0, min_load: [f64::INFINITY; 2] };
+    let mut out = Reference {
+        t: vec![],
+        seat_acc: vec![],
+        loads: [vec![], vec![]],
+        peak_seat_acc: 0.0,
+        min_load: [f64::INFINITY; 2],
+    };
     let seat = a.z_dof[model.roles.seat];
     let mut record = |t: f64, y: &[f64], out: &mut Reference| {
         let s = acc(t + 1e-13, y)[seat];
@@ -103,7 +125,11 @@ pub fn reference(model: &VehicleModel, profile: &Profile, v: f64, t_end: f64, to
                     t += hh;
                     y = ynew;
                 }
-                let fac = if e == 0.0 { 5.0 } else { (0.9 * e.powf(-0.2)).clamp(0.2, 5.0) };
+                let fac = if e == 0.0 {
+                    5.0
+                } else {
+                    (0.9 * e.powf(-0.2)).clamp(0.2, 5.0)
+                };
                 h = (hh * fac).max(1e-9);
             }
             if (t - next_out).abs() < 1e-12 {
@@ -118,9 +144,17 @@ pub fn reference(model: &VehicleModel, profile: &Profile, v: f64, t_end: f64, to
     }
     out.peak_seat_acc = out.seat_acc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     // Parabolic refinement around the discrete peak.
-    if let Some(i) = out.seat_acc.iter().position(|v| v.abs() == out.peak_seat_acc) {
+    if let Some(i) = out
+        .seat_acc
+        .iter()
+        .position(|v| v.abs() == out.peak_seat_acc)
+    {
         if i > 0 && i + 1 < out.seat_acc.len() {
-            let (y0, y1, y2) = (out.seat_acc[i - 1].abs(), out.seat_acc[i].abs(), out.seat_acc[i + 1].abs());
+            let (y0, y1, y2) = (
+                out.seat_acc[i - 1].abs(),
+                out.seat_acc[i].abs(),
+                out.seat_acc[i + 1].abs(),
+            );
             let den = y0 - 2.0 * y1 + y2;
             if den != 0.0 {
                 let s = 0.5 * (y0 - y2) / den;
@@ -136,19 +170,62 @@ pub fn reference(model: &VehicleModel, profile: &Profile, v: f64, t_end: f64, to
     out
 }
 
-fn dopri_step(f: &dyn Fn(f64, &[f64]) -> Vec<f64>, t: f64, y: &[f64], h: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
+fn dopri_step(
+    f: &dyn Fn(f64, &[f64]) -> Vec<f64>,
+    t: f64,
+    y: &[f64],
+    h: f64,
+    n: usize,
+) -> (Vec<f64>, Vec<f64>) {
     const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
     const A: [[f64; 6]; 7] = [
         [0.0; 6],
         [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
         [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
         [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-        [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-        [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-        [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+        [
+            19372.0 / 6561.0,
+            -25360.0 / 2187.0,
+            64448.0 / 6561.0,
+            -212.0 / 729.0,
+            0.0,
+            0.0,
+        ],
+        [
+            9017.0 / 3168.0,
+            -355.0 / 33.0,
+            46732.0 / 5247.0,
+            49.0 / 176.0,
+            -5103.0 / 18656.0,
+            0.0,
+        ],
+        [
+            35.0 / 384.0,
+            0.0,
+            500.0 / 1113.0,
+            125.0 / 192.0,
+            -2187.0 / 6784.0,
+            11.0 / 84.0,
+        ],
     ];
-    const B5: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
-    const B4: [f64; 7] = [5179.0 / 57600.0, 0.0, 7571.0 / 16695.0, 393.0 / 640.0, -92097.0 / 339200.0, 187.0 / 2100.0, 1.0 / 40.0];
+    const B5: [f64; 7] = [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+        0.0,
+    ];
+    const B4: [f64; 7] = [
+        5179.0 / 57600.0,
+        0.0,
+        7571.0 / 16695.0,
+        393.0 / 640.0,
+        -92097.0 / 339200.0,
+        187.0 / 2100.0,
+        1.0 / 40.0,
+    ];
     let dim = 2 * n;
     let mut ks: Vec<Vec<f64>> = Vec::with_capacity(7);
     for s in 0..7 {
