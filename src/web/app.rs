@@ -19,6 +19,7 @@ use crate::metrics::{speed_grid, Evaluator, SpeedSweep};
 use crate::model::{Range, Vehicle};
 use crate::profile::gauge::{self, GaugeReadings, LengthUnit};
 use crate::profile::{fit, presets, Profile};
+use crate::sim::closed_form::Want;
 use crate::sim::{probe, Crossing};
 
 /// Slider bounds of the coefficients, cm (the paper's GA bounds).
@@ -42,6 +43,8 @@ struct App {
     ev: [Evaluator; 2],
     standard: Option<Profile>,
     ref_sweeps: Vec<(String, [SpeedSweep; 2])>,
+    /// What the reference sweeps computed (a figure that needs more recomputes them).
+    ref_want: Want,
     sweeps: Option<[SpeedSweep; 2]>,
     liftoff: [Option<f64>; 2],
     crossings: Option<[Crossing; 2]>,
@@ -410,6 +413,44 @@ fn upload(e: web_sys::Event, f: impl FnOnce(String) + 'static) {
     });
 }
 
+/// What a sweep must compute for `figure`: the seat chart and the lift-off speed need the
+/// seat acceleration and the tire loads; only the clearance needs the underbody scan.
+fn want_of(figure: Figure) -> Want {
+    match figure {
+        Figure::SeatAcc | Figure::MinTireLoad => Want::SeatAndLoads,
+        Figure::PitchAcc | Figure::Sws => Want::NoGap,
+        Figure::Clearance => Want::All,
+    }
+}
+
+/// Order of the `Want`s by what they compute (a larger one gives every figure a smaller does).
+fn want_rank(w: Want) -> u8 {
+    match w {
+        Want::Seat => 0,
+        Want::SeatAndLoads => 1,
+        Want::NoGap => 2,
+        Want::All => 3,
+    }
+}
+
+/// A sweep that computes only what `want` asks for (figures not computed are NaN).
+fn sweep_with(
+    ev: &Evaluator,
+    profile: &Profile,
+    speeds: &[f64],
+    want: Want,
+) -> Result<SpeedSweep, String> {
+    let reports = speeds
+        .iter()
+        .map(|&v| ev.report_with(profile, v, want))
+        .collect::<crate::error::Result<Vec<_>>>()
+        .map_err(|e| e.to_string())?;
+    Ok(SpeedSweep {
+        speeds_kmh: speeds.to_vec(),
+        reports,
+    })
+}
+
 fn request_frame() {
     FRAME_CB.with(|c| {
         if let (Some(cb), Some(w)) = (c.borrow().as_ref(), dom::window()) {
@@ -498,6 +539,7 @@ impl App {
             ev,
             standard: crate::profile::preset("standard").ok(),
             ref_sweeps: Vec::new(),
+            ref_want: Want::Seat,
             sweeps: None,
             liftoff: [None, None],
             crossings: None,
@@ -911,11 +953,12 @@ impl App {
     fn compute(&mut self) -> Result<(), String> {
         let speeds = self.speeds()?;
         let p = self.design.profile.clone();
+        let want = want_of(self.figure());
         let mut sweeps = Vec::with_capacity(2);
         for k in 0..2 {
             let name = ["sweep car", "sweep truck"][k];
-            let s = self.timed(name, |app| app.ev[k].sweep(&p, &speeds));
-            sweeps.push(s.map_err(|e| e.to_string())?);
+            let s = self.timed(name, |app| sweep_with(&app.ev[k], &p, &speeds, want));
+            sweeps.push(s?);
         }
         for (k, sweep) in sweeps.iter().enumerate() {
             let name = ["lift-off car", "lift-off truck"][k];
@@ -929,9 +972,10 @@ impl App {
             .try_into()
             .map_err(|_| "two sweeps expected".to_string())?;
         self.sweeps = Some([a, b]);
-        if self.refs_stale {
+        if self.refs_stale || want_rank(want) > want_rank(self.ref_want) {
             let t0 = dom::now_ms();
             self.refs_stale = false;
+            self.ref_want = want;
             self.ref_sweeps.clear();
             let mut refs: Vec<(String, Profile)> = Vec::new();
             if let Some(std) = &self.standard {
@@ -941,12 +985,8 @@ impl App {
                 refs.push((format!("pin {}", i + 1), pin.clone()));
             }
             for (label, prof) in refs {
-                let a = self.ev[0]
-                    .sweep(&prof, &speeds)
-                    .map_err(|e| e.to_string())?;
-                let b = self.ev[1]
-                    .sweep(&prof, &speeds)
-                    .map_err(|e| e.to_string())?;
+                let a = sweep_with(&self.ev[0], &prof, &speeds, want)?;
+                let b = sweep_with(&self.ev[1], &prof, &speeds, want)?;
                 self.ref_sweeps.push((label, [a, b]));
             }
             self.record("reference sweeps", dom::now_ms() - t0);
@@ -1073,11 +1113,16 @@ impl App {
         Ok(())
     }
 
+    /// The figure the sweep chart shows.
+    fn figure(&self) -> Figure {
+        Figure::from_key(&self.design.settings.figure).unwrap_or(Figure::SeatAcc)
+    }
+
     fn draw_sweep(&self) -> Result<(), String> {
         let Some(sw) = &self.sweeps else {
             return Ok(());
         };
-        let figure = Figure::from_key(&self.design.settings.figure).unwrap_or(Figure::SeatAcc);
+        let figure = self.figure();
         let lines: Vec<SweepLine<'_>> = (0..2)
             .map(|k| SweepLine {
                 name: NAMES[k],
@@ -1530,7 +1575,20 @@ impl App {
             );
         }
         out.push('\n');
-        let Some(sw) = &self.sweeps else { return out };
+        // The chart's sweeps hold only the shown figure: compute every figure for the file.
+        let full = self.speeds().and_then(|speeds| {
+            Ok([
+                sweep_with(&self.ev[0], &self.design.profile, &speeds, Want::All)?,
+                sweep_with(&self.ev[1], &self.design.profile, &speeds, Want::All)?,
+            ])
+        });
+        let sw = match full {
+            Ok(sw) => sw,
+            Err(e) => {
+                message(&format!("Sweep export failed: {e}"));
+                return out;
+            }
+        };
         for (i, v) in sw[0].speeds_kmh.iter().enumerate() {
             let _ = write!(out, "{v}");
             for s in sw.iter() {
