@@ -210,12 +210,19 @@ pub fn draw_xy<DB: DrawingBackend>(
         .y_label_area_size(fs * 4)
         .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
         .map_err(err)?;
+    let (plot_w, _) = ctx.plotting_area().dim_in_pixel();
+    // The fine grid is one canvas stroke per line; small panels read better without it.
+    let light = if plot_w < 420 {
+        RGBColor(0xee, 0xee, 0xee).mix(0.0)
+    } else {
+        RGBColor(0xee, 0xee, 0xee).mix(1.0)
+    };
     ctx.configure_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
         .label_style((FONT, fs))
         .axis_desc_style((FONT, fs))
-        .light_line_style(RGBColor(0xee, 0xee, 0xee))
+        .light_line_style(light)
         .bold_line_style(RGBColor(0xd4, 0xd4, 0xd4))
         .x_labels(8)
         .y_labels(6)
@@ -239,6 +246,10 @@ pub fn draw_xy<DB: DrawingBackend>(
             if seg.is_empty() {
                 continue;
             }
+            let seg = match s.stroke {
+                Stroke::Points(_) => seg,
+                _ => decimate(seg, x_range, plot_w as usize),
+            };
             let annotated = match s.stroke {
                 Stroke::Solid(wd) => ctx
                     .draw_series(LineSeries::new(seg, color.stroke_width(wd)))
@@ -319,6 +330,42 @@ pub fn draw_xy<DB: DrawingBackend>(
         x: x_range,
         y: y_range,
     })
+}
+
+/// Thins a line to what `columns` pixel columns can show: in each column the first, the
+/// lowest, the highest and the last point, in order (peaks survive). Lines with at most two
+/// points per column are returned as they are.
+pub fn decimate(points: Vec<(f64, f64)>, x_range: (f64, f64), columns: usize) -> Vec<(f64, f64)> {
+    let columns = columns.max(1);
+    if points.len() <= 2 * columns {
+        return points;
+    }
+    let span = (x_range.1 - x_range.0).max(1e-300);
+    let column = |x: f64| (((x - x_range.0) / span) * columns as f64).floor() as i64;
+    let mut out = Vec::with_capacity(4 * columns + 4);
+    let mut i = 0;
+    while i < points.len() {
+        let c = column(points[i].0);
+        let mut j = i;
+        let (mut lo, mut hi) = (i, i);
+        while j + 1 < points.len() && column(points[j + 1].0) == c {
+            j += 1;
+            if points[j].1 < points[lo].1 {
+                lo = j;
+            }
+            if points[j].1 > points[hi].1 {
+                hi = j;
+            }
+        }
+        let (a, b) = if lo < hi { (lo, hi) } else { (hi, lo) };
+        for idx in [i, a, b, j] {
+            if out.last() != Some(&points[idx]) {
+                out.push(points[idx]);
+            }
+        }
+        i = j + 1;
+    }
+    out
 }
 
 /// Samples a profile over [−margin, L + margin]: x in m, h in cm.
@@ -1017,6 +1064,24 @@ mod tests {
             f(&root);
         }
         out
+    }
+
+    #[test]
+    fn decimate_keeps_the_peaks_and_the_ends() {
+        let pts: Vec<(f64, f64)> = (0..=10_000)
+            .map(|i| {
+                let x = i as f64 / 10_000.0;
+                (x, (40.0 * x).sin() + if i == 4321 { 5.0 } else { 0.0 })
+            })
+            .collect();
+        let out = decimate(pts.clone(), (0.0, 1.0), 100);
+        assert!(out.len() <= 404, "{} points", out.len());
+        assert_eq!(out.first(), pts.first());
+        assert_eq!(out.last(), pts.last());
+        assert!(out.iter().any(|p| *p == pts[4321]), "the spike survives");
+        assert!(out.windows(2).all(|w| w[0].0 <= w[1].0), "in order");
+        let short = pts[..150].to_vec();
+        assert_eq!(decimate(short.clone(), (0.0, 1.0), 100), short);
     }
 
     /// The text nodes of an SVG document, trimmed.
