@@ -491,16 +491,21 @@ pub enum Figure {
     MinTireLoad,
     /// Dynamic ground clearance (cm).
     Clearance,
+    /// ISO 2631-1 maximum transient vibration value of the seat (m/s²). It needs a time
+    /// history per speed: a sweep does not hold it, so the caller passes the values
+    /// ([`SweepLine::values`]); [`Figure::values`] gives NaN.
+    Mtvv,
 }
 
 impl Figure {
     /// Every figure, in menu order.
-    pub const ALL: [Figure; 5] = [
+    pub const ALL: [Figure; 6] = [
         Figure::SeatAcc,
         Figure::PitchAcc,
         Figure::Sws,
         Figure::MinTireLoad,
         Figure::Clearance,
+        Figure::Mtvv,
     ];
 
     /// Short key (menu values, CSV headers).
@@ -511,6 +516,7 @@ impl Figure {
             Figure::Sws => "sws",
             Figure::MinTireLoad => "tire",
             Figure::Clearance => "clearance",
+            Figure::Mtvv => "mtvv",
         }
     }
 
@@ -527,6 +533,7 @@ impl Figure {
             Figure::Sws => "suspension working space (cm)",
             Figure::MinTireLoad => "smallest tire load (kN)",
             Figure::Clearance => "smallest underbody gap (cm)",
+            Figure::Mtvv => "ISO 2631 MTVV of the seat (m/s²)",
         }
     }
 
@@ -541,6 +548,7 @@ impl Figure {
                 Figure::Sws => 100.0 * r.sws_m[0].max(r.sws_m[1]),
                 Figure::MinTireLoad => r.min_tire_load_n[0].min(r.min_tire_load_n[1]) / 1000.0,
                 Figure::Clearance => 100.0 * r.min_gap_m,
+                Figure::Mtvv => f64::NAN,
             })
             .collect()
     }
@@ -559,6 +567,9 @@ pub struct SweepLine<'a> {
     pub liftoff_kmh: Option<f64>,
     /// Reference sweeps (label, sweep), drawn dashed.
     pub references: Vec<(String, &'a SpeedSweep)>,
+    /// The figure's values at the sweep's speeds when the sweep does not hold them
+    /// ([`Figure::Mtvv`]); None: [`Figure::values`].
+    pub values: Option<&'a [f64]>,
 }
 
 /// The desired step of the paper's objective: 0 up to the design speed, `above_g` beyond.
@@ -600,7 +611,9 @@ pub fn sweep_chart(figure: Figure, lines: &[SweepLine<'_>], desired: Option<Desi
     }
     for line in lines {
         let x = line.sweep.speeds_kmh.clone();
-        let y = figure.values(line.sweep);
+        let y = line
+            .values
+            .map_or_else(|| figure.values(line.sweep), <[f64]>::to_vec);
         if let (Some(&a), Some(&b)) = (x.first(), x.last()) {
             x_range = Some(x_range.map_or((a, b), |(lo, hi)| (lo.min(a), hi.max(b))));
         }
@@ -637,7 +650,10 @@ pub fn sweep_chart(figure: Figure, lines: &[SweepLine<'_>], desired: Option<Desi
         );
     }
     let (y_lo, y_hi) = range_of(series.iter().flat_map(|s| s.y.iter())).unwrap_or((0.0, 1.0));
-    let y_lo = if figure == Figure::SeatAcc || figure == Figure::PitchAcc || figure == Figure::Sws {
+    let y_lo = if matches!(
+        figure,
+        Figure::SeatAcc | Figure::PitchAcc | Figure::Sws | Figure::Mtvv
+    ) {
         0.0
     } else {
         y_lo
@@ -1118,6 +1134,7 @@ mod tests {
                     sweep: &sc,
                     liftoff_kmh: lc.or(Some(50.0)),
                     references: vec![],
+                    values: None,
                 },
                 SweepLine {
                     name: "truck",
@@ -1125,6 +1142,7 @@ mod tests {
                     sweep: &st,
                     liftoff_kmh: lt,
                     references: vec![],
+                    values: None,
                 },
             ],
             Some(Desired {

@@ -13,13 +13,16 @@ use web_sys::{
 };
 
 use super::dom::{self, by_id, set_hidden, set_input, set_text};
-use super::state::{Design, STORAGE_KEY};
+use super::state::{Design, TireFilter, STORAGE_KEY};
 use crate::chart::{self, Figure, History, PlotFrame, ProfileOverlays, SideGeometry, SweepLine};
+use crate::metrics::comfort::{comfort, ComfortReaction, ComfortReport};
 use crate::metrics::{speed_grid, Evaluator, SpeedSweep};
 use crate::model::{Range, Vehicle};
+use crate::profile::envelope::envelope_with_step;
 use crate::profile::gauge::{self, GaugeReadings, LengthUnit};
 use crate::profile::{fit, presets, Profile};
 use crate::sim::closed_form::Want;
+use crate::sim::unilateral::{simulate_unilateral, Contact, TireFlights};
 use crate::sim::{probe, Crossing};
 
 /// Slider bounds of the coefficients, cm (the paper's GA bounds).
@@ -30,6 +33,20 @@ const L_MAX_M: f64 = 6.0;
 /// Most Fourier terms the sliders offer.
 const MAX_TERMS: usize = 12;
 const NAMES: [&str; 2] = ["car", "truck"];
+/// Grid step of an enveloped road, m: coarser than the core's 2 mm default so that the
+/// general engine's sweeps stay interactive (the filters' sizes are 0.12–0.5 m).
+const ENVELOPE_STEP_M: f64 = 0.01;
+/// Coarsest sweep step used when a figure or an option needs a simulated crossing per speed
+/// (km/h): while dragging, and otherwise.
+const COARSE_DRAG_KMH: f64 = 10.0;
+const COARSE_MTVV_KMH: f64 = 5.0;
+const COARSE_ENVELOPED_KMH: f64 = 2.0;
+
+/// What the unilateral engine adds to a crossing.
+struct Flights {
+    airborne: [Vec<bool>; 2],
+    tires: [TireFlights; 2],
+}
 
 struct GaugeFit {
     readings: GaugeReadings,
@@ -48,6 +65,18 @@ struct App {
     sweeps: Option<[SpeedSweep; 2]>,
     liftoff: [Option<f64>; 2],
     crossings: Option<[Crossing; 2]>,
+    /// Enveloped roads (profile, lead-in m) per vehicle; None: point contact.
+    roads: [Option<(Profile, f64)>; 2],
+    /// MTVV per sweep speed (m/s²), when that figure is shown.
+    mtvv: Option<[Vec<f64>; 2]>,
+    /// How the sweep grid was coarsened (shown on the chart), empty when it was not.
+    grid_note: String,
+    /// Unilateral flights of the watched crossings.
+    flights: Option<[Flights; 2]>,
+    /// ISO 2631 comfort of the watched crossings.
+    comforts: Option<[ComfortReport; 2]>,
+    /// A slider is being dragged (input events before its change event).
+    slider_drag: bool,
     gauge: Option<GaugeFit>,
     profile_frame: Option<PlotFrame>,
     dragging: bool,
@@ -222,6 +251,8 @@ fn wire() {
         "show-standard",
         "speed",
         "exaggeration",
+        "contact",
+        "enveloping",
     ] {
         let id2 = id;
         dom::listen_id(id, "change", move |_| {
@@ -417,7 +448,7 @@ fn upload(e: web_sys::Event, f: impl FnOnce(String) + 'static) {
 /// seat acceleration and the tire loads; only the clearance needs the underbody scan.
 fn want_of(figure: Figure) -> Want {
     match figure {
-        Figure::SeatAcc | Figure::MinTireLoad => Want::SeatAndLoads,
+        Figure::SeatAcc | Figure::MinTireLoad | Figure::Mtvv => Want::SeatAndLoads,
         Figure::PitchAcc | Figure::Sws => Want::NoGap,
         Figure::Clearance => Want::All,
     }
@@ -449,6 +480,42 @@ fn sweep_with(
         speeds_kmh: speeds.to_vec(),
         reports,
     })
+}
+
+fn reaction_text(r: ComfortReaction) -> &'static str {
+    match r {
+        ComfortReaction::NotUncomfortable => "not uncomfortable",
+        ComfortReaction::ALittleUncomfortable => "a little uncomfortable",
+        ComfortReaction::FairlyUncomfortable => "fairly uncomfortable",
+        ComfortReaction::Uncomfortable => "uncomfortable",
+        ComfortReaction::VeryUncomfortable => "very uncomfortable",
+        ComfortReaction::ExtremelyUncomfortable => "extremely uncomfortable",
+    }
+}
+
+fn band_index(r: ComfortReaction) -> usize {
+    ComfortReaction::ALL
+        .iter()
+        .position(|x| *x == r)
+        .unwrap_or(0)
+}
+
+/// The bands as coloured labels ("a" / "b" when two overlap).
+fn bands_html(bands: &[ComfortReaction]) -> String {
+    if bands.is_empty() {
+        return "–".into();
+    }
+    bands
+        .iter()
+        .map(|r| {
+            format!(
+                r#"<span class="band band-{}">{}</span>"#,
+                band_index(*r),
+                reaction_text(*r)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(" / ")
 }
 
 fn request_frame() {
@@ -509,6 +576,7 @@ pub fn render_chart_into(canvas_id: &str, profile: &Profile) -> Result<(), JsVal
             sweep: &sweeps[0],
             liftoff_kmh: lifts[0],
             references: vec![],
+            values: None,
         },
         SweepLine {
             name: "truck",
@@ -516,6 +584,7 @@ pub fn render_chart_into(canvas_id: &str, profile: &Profile) -> Result<(), JsVal
             sweep: &sweeps[1],
             liftoff_kmh: lifts[1],
             references: vec![],
+            values: None,
         },
     ];
     let ch = chart::sweep_chart(Figure::SeatAcc, &lines, None);
@@ -543,6 +612,12 @@ impl App {
             sweeps: None,
             liftoff: [None, None],
             crossings: None,
+            roads: [None, None],
+            mtvv: None,
+            grid_note: String::new(),
+            flights: None,
+            comforts: None,
+            slider_drag: false,
             gauge: None,
             profile_frame: None,
             dragging: false,
@@ -727,9 +802,19 @@ impl App {
         if let Some(cb) = by_id::<HtmlInputElement>("show-standard") {
             cb.set_checked(s.show_standard);
         }
+        if let Some(sel) = by_id::<HtmlSelectElement>("contact") {
+            sel.set_value(match s.contact {
+                Contact::Linear => "linear",
+                Contact::Unilateral => "unilateral",
+            });
+        }
+        if let Some(sel) = by_id::<HtmlSelectElement>("enveloping") {
+            sel.set_value(s.enveloping.key());
+        }
     }
 
     fn on_coeff_input(&mut self, id: &str, committed: bool) {
+        self.slider_drag = !committed && !id.ends_with("-num");
         let (is_num, base) = match id.strip_suffix("-num") {
             Some(b) => (true, b),
             None => (false, id),
@@ -903,6 +988,17 @@ impl App {
                 "desired-g" => s.desired_g = dom::number(id, "desired acceleration (g)")?,
                 "speed" => s.crossing_kmh = dom::number(id, "crossing speed (km/h)")?,
                 "exaggeration" => s.exaggeration = dom::number(id, "motion exaggeration")?,
+                "contact" => {
+                    s.contact = match dom::select_value(id).as_deref() {
+                        Some("unilateral") => Contact::Unilateral,
+                        _ => Contact::Linear,
+                    }
+                }
+                "enveloping" => {
+                    s.enveloping = dom::select_value(id)
+                        .and_then(|k| TireFilter::from_key(&k))
+                        .unwrap_or_default()
+                }
                 "show-standard" => {
                     s.show_standard = by_id::<HtmlInputElement>(id).is_some_and(|c| c.checked())
                 }
@@ -950,21 +1046,97 @@ impl App {
         speed_grid(s.speed_from_kmh, s.speed_to_kmh, s.speed_step_kmh).map_err(|e| e.to_string())
     }
 
+    /// The road vehicle `k` sees: the enveloped one when a filter is chosen.
+    fn road(&self, k: usize) -> &Profile {
+        self.roads[k]
+            .as_ref()
+            .map_or(&self.design.profile, |(p, _)| p)
+    }
+
     fn compute(&mut self) -> Result<(), String> {
-        let speeds = self.speeds()?;
+        let s = self.design.settings.clone();
         let p = self.design.profile.clone();
-        let want = want_of(self.figure());
+        let figure = self.figure();
+        let t0 = dom::now_ms();
+        for (k, name) in NAMES.iter().enumerate() {
+            self.roads[k] = match s
+                .enveloping
+                .for_vehicle(name)
+                .map_err(|e| e.to_string())?
+            {
+                None => None,
+                Some(env) => {
+                    Some(envelope_with_step(&p, &env, ENVELOPE_STEP_M).map_err(|e| e.to_string())?)
+                }
+            };
+        }
+        if s.enveloping != TireFilter::None {
+            self.record("envelope", dom::now_ms() - t0);
+        }
+        // Options that need a simulated crossing per speed get a coarser grid.
+        let enveloped = s.enveloping != TireFilter::None;
+        let mtvv = figure == Figure::Mtvv;
+        let dragging = self.dragging || self.slider_drag;
+        let coarse = match (mtvv, enveloped) {
+            (false, false) => None,
+            (true, _) => Some(if dragging {
+                COARSE_DRAG_KMH
+            } else {
+                COARSE_MTVV_KMH
+            }),
+            (false, true) => Some(if dragging {
+                COARSE_DRAG_KMH
+            } else {
+                COARSE_ENVELOPED_KMH
+            }),
+        };
+        let step = coarse.map_or(s.speed_step_kmh, |c| c.max(s.speed_step_kmh));
+        let speeds =
+            speed_grid(s.speed_from_kmh, s.speed_to_kmh, step).map_err(|e| e.to_string())?;
+        self.grid_note = if step > s.speed_step_kmh {
+            format!(
+                "every {step} km/h{}",
+                if dragging { " while dragging" } else { "" }
+            )
+        } else {
+            String::new()
+        };
+        let want = want_of(figure);
         let mut sweeps = Vec::with_capacity(2);
+        let mut mtvvs = Vec::with_capacity(2);
         for k in 0..2 {
             let name = ["sweep car", "sweep truck"][k];
-            let s = self.timed(name, |app| sweep_with(&app.ev[k], &p, &speeds, want));
-            sweeps.push(s?);
+            let road = self.road(k).clone();
+            let r = self.timed(name, |app| -> Result<(SpeedSweep, Vec<f64>), String> {
+                if mtvv {
+                    // One crossing per speed: its report and its comfort.
+                    let mut reports = Vec::with_capacity(speeds.len());
+                    let mut values = Vec::with_capacity(speeds.len());
+                    for &v in &speeds {
+                        let c = app.ev[k].crossing(&road, v).map_err(|e| e.to_string())?;
+                        values.push(comfort(&c).mtvv_ms2);
+                        reports.push(app.ev[k].report_of(&c));
+                    }
+                    Ok((
+                        SpeedSweep {
+                            speeds_kmh: speeds.clone(),
+                            reports,
+                        },
+                        values,
+                    ))
+                } else {
+                    Ok((sweep_with(&app.ev[k], &road, &speeds, want)?, Vec::new()))
+                }
+            })?;
+            sweeps.push(r.0);
+            mtvvs.push(r.1);
         }
         for (k, sweep) in sweeps.iter().enumerate() {
             let name = ["lift-off car", "lift-off truck"][k];
+            let road = self.road(k).clone();
             self.liftoff[k] = self
                 .timed(name, |app| {
-                    app.ev[k].liftoff_speed_from_sweep(&p, sweep, 0.05)
+                    app.ev[k].liftoff_speed_from_sweep(&road, sweep, 0.05)
                 })
                 .map_err(|e| e.to_string())?;
         }
@@ -972,10 +1144,20 @@ impl App {
             .try_into()
             .map_err(|_| "two sweeps expected".to_string())?;
         self.sweeps = Some([a, b]);
-        if self.refs_stale || want_rank(want) > want_rank(self.ref_want) {
+        self.mtvv = if mtvv {
+            let [a, b]: [Vec<f64>; 2] = mtvvs
+                .try_into()
+                .map_err(|_| "two MTVV sweeps expected".to_string())?;
+            Some([a, b])
+        } else {
+            None
+        };
+        let ref_want = if mtvv { Want::SeatAndLoads } else { want };
+        if self.refs_stale || want_rank(ref_want) > want_rank(self.ref_want) {
             let t0 = dom::now_ms();
+            let speeds = self.speeds()?;
             self.refs_stale = false;
-            self.ref_want = want;
+            self.ref_want = ref_want;
             self.ref_sweeps.clear();
             let mut refs: Vec<(String, Profile)> = Vec::new();
             if let Some(std) = &self.standard {
@@ -985,16 +1167,75 @@ impl App {
                 refs.push((format!("pin {}", i + 1), pin.clone()));
             }
             for (label, prof) in refs {
-                let a = sweep_with(&self.ev[0], &prof, &speeds, want)?;
-                let b = sweep_with(&self.ev[1], &prof, &speeds, want)?;
+                let a = sweep_with(&self.ev[0], &prof, &speeds, ref_want)?;
+                let b = sweep_with(&self.ev[1], &prof, &speeds, ref_want)?;
                 self.ref_sweeps.push((label, [a, b]));
             }
             self.record("reference sweeps", dom::now_ms() - t0);
         }
+        self.compute_crossings()
+    }
+
+    /// The watched crossings at the chosen speed, with the chosen contact and road, their
+    /// comfort figures and (unilateral) flights. Times are on the point-contact axis (t = 0:
+    /// the front wheel at the hump's leading edge), also for an enveloped road.
+    fn compute_crossings(&mut self) -> Result<(), String> {
         let v = self.design.settings.crossing_kmh;
-        let a = self.timed("crossing car", |app| app.ev[0].crossing(&p, v));
-        let b = self.timed("crossing truck", |app| app.ev[1].crossing(&p, v));
-        self.crossings = Some([a.map_err(|e| e.to_string())?, b.map_err(|e| e.to_string())?]);
+        let v_ms = crate::kmh_to_ms(v);
+        let contact = self.design.settings.contact;
+        let mut crossings = Vec::with_capacity(2);
+        let mut flights = Vec::with_capacity(2);
+        let mut comforts = Vec::with_capacity(2);
+        for k in 0..2 {
+            let name = ["crossing car", "crossing truck"][k];
+            let road = self.road(k).clone();
+            let lead = self.roads[k].as_ref().map_or(0.0, |(_, l)| *l);
+            let (mut c, f) =
+                self.timed(name, |app| -> Result<(Crossing, Option<Flights>), String> {
+                    match contact {
+                        Contact::Linear => Ok((
+                            app.ev[k].crossing(&road, v).map_err(|e| e.to_string())?,
+                            None,
+                        )),
+                        Contact::Unilateral => {
+                            let u = simulate_unilateral(
+                                app.ev[k].model(),
+                                &road,
+                                v_ms,
+                                &app.ev[k].options().sim,
+                            )
+                            .map_err(|e| e.to_string())?;
+                            Ok((
+                                u.crossing,
+                                Some(Flights {
+                                    airborne: u.airborne,
+                                    tires: u.tires,
+                                }),
+                            ))
+                        }
+                    }
+                })?;
+            if lead > 0.0 {
+                let shift = crate::profile::envelope::lead_time_s(lead, v_ms);
+                c.t.iter_mut().for_each(|t| *t -= shift);
+            }
+            let cf = self.timed(["comfort car", "comfort truck"][k], |_| comfort(&c));
+            comforts.push(cf);
+            crossings.push(c);
+            flights.push(f);
+        }
+        let [a, b]: [Crossing; 2] = crossings
+            .try_into()
+            .map_err(|_| "two crossings expected".to_string())?;
+        self.crossings = Some([a, b]);
+        let [a, b]: [ComfortReport; 2] = comforts
+            .try_into()
+            .map_err(|_| "two comfort reports expected".to_string())?;
+        self.comforts = Some([a, b]);
+        self.flights = match (flights.pop().flatten(), flights.pop().flatten()) {
+            (Some(truck), Some(car)) => Some([car, truck]),
+            _ => None,
+        };
         let end = self.crossing_end();
         if self.anim_t > end {
             self.anim_t = 0.0;
@@ -1017,7 +1258,136 @@ impl App {
         }
     }
 
+    /// The ISO 2631 comfort table beside the peak seat acceleration, and the flights of the
+    /// unilateral tires.
+    fn draw_comfort(&self) {
+        let (Some(cf), Some(cr)) = (&self.comforts, &self.crossings) else {
+            return;
+        };
+        let v = self.design.settings.crossing_kmh;
+        let mut html = format!(
+            r#"<table class="comfort-table"><caption>Ride at {v} km/h ({} tires{}): ISO 2631-1, Wk-weighted seat acceleration</caption><thead><tr><th></th><th class="car">car</th><th class="truck">truck</th></tr></thead><tbody>"#,
+            match self.design.settings.contact {
+                Contact::Linear => "linear",
+                Contact::Unilateral => "unilateral",
+            },
+            match self.design.settings.enveloping {
+                TireFilter::None => String::new(),
+                f => format!(", {} enveloping", f.key().replace('_', " ")),
+            }
+        );
+        let row = |html: &mut String, label: &str, cells: [String; 2]| {
+            let _ = write!(
+                html,
+                "<tr><th>{label}</th><td>{}</td><td>{}</td></tr>",
+                cells[0], cells[1]
+            );
+        };
+        let peak = |c: &Crossing| {
+            c.probes[probe::SEAT_ACC]
+                .iter()
+                .fold(0.0f64, |m, a| m.max(a.abs()))
+        };
+        row(
+            &mut html,
+            "peak seat acceleration (paper)",
+            [0, 1].map(|k| {
+                let a = peak(&cr[k]);
+                format!("{a:.2} m/s² ({:.2} g)", a / crate::G)
+            }),
+        );
+        row(
+            &mut html,
+            "a<sub>w</sub> (weighted RMS over the crossing + 1 s)",
+            [0, 1].map(|k| format!("{:.3} m/s²", cf[k].a_w_ms2)),
+        );
+        row(
+            &mut html,
+            "MTVV (running RMS, τ = 1 s)",
+            [0, 1].map(|k| format!("<b>{:.3} m/s²</b>", cf[k].mtvv_ms2)),
+        );
+        row(
+            &mut html,
+            "VDV",
+            [0, 1].map(|k| format!("{:.3} m/s<sup>1.75</sup>", cf[k].vdv_ms175)),
+        );
+        row(&mut html, "crest factor", [0, 1].map(|k| {
+            if cf[k].crest_warning {
+                format!(r#"<span class="alarm">{:.1} ⚠ above 9: the RMS method is not adequate, judge by MTVV and VDV</span>"#, cf[k].crest_factor)
+            } else {
+                format!("{:.1} (≤ 9)", cf[k].crest_factor)
+            }
+        }));
+        row(
+            &mut html,
+            "comfort reaction of MTVV (Annex C)",
+            [0, 1].map(|k| bands_html(&cf[k].reactions_mtvv)),
+        );
+        row(
+            &mut html,
+            "comfort reaction of a<sub>w</sub>",
+            [0, 1].map(|k| bands_html(&cf[k].reactions)),
+        );
+        html.push_str(
+            "</tbody></table><p class=\"note bands\">Annex C bands (m/s², they overlap): ",
+        );
+        for r in ComfortReaction::ALL {
+            let (lo, hi) = r.range_ms2();
+            let range = if hi.is_finite() {
+                format!("{lo}–{hi}")
+            } else {
+                format!("> {lo}")
+            };
+            let _ = write!(
+                html,
+                r#"<span class="band band-{}">{range} {}</span> "#,
+                band_index(r),
+                reaction_text(r)
+            );
+        }
+        html.push_str("</p>");
+        if let Some(e) = by_id::<Element>("comfort") {
+            e.set_inner_html(&html);
+        }
+        let flights = match &self.flights {
+            None => String::new(),
+            Some(f) => {
+                let mut parts = Vec::new();
+                for k in 0..2 {
+                    for (w, axle) in ["front", "rear"].into_iter().enumerate() {
+                        let t = &f[k].tires[w];
+                        let static_n = cr[k].probes[if w == 0 {
+                            probe::LOAD_FRONT
+                        } else {
+                            probe::LOAD_REAR
+                        }]
+                        .first()
+                        .copied()
+                        .unwrap_or(f64::NAN);
+                        parts.push(if t.flights.is_empty() {
+                            format!("{} {axle}: stays on the road", NAMES[k])
+                        } else {
+                            format!(
+                                "{} {axle}: airborne {:.3} s in {} flight{}, landing load up to {} (static {:.1} kN)",
+                                NAMES[k],
+                                t.airborne_s,
+                                t.flights.len(),
+                                if t.flights.len() == 1 { "" } else { "s" },
+                                t.max_landing_load_n.map_or("– (still airborne)".to_string(), |n| format!("{:.1} kN", n / 1000.0)),
+                                static_n / 1000.0
+                            )
+                        });
+                    }
+                }
+                format!("Unilateral tires: {}.", parts.join("; "))
+            }
+        };
+        set_text("flight-report", &flights);
+        set_hidden("flight-report", flights.is_empty());
+    }
+
     fn draw_numbers(&self) {
+        self.draw_comfort();
         let st = self.design.profile.stats();
         set_text("stat-height", &format!("{:.1} cm", 100.0 * st.height_m));
         set_text("stat-length", &format!("{:.2} m", st.length_m));
@@ -1055,8 +1425,13 @@ impl App {
         set_text(
             "sweep-note",
             &format!(
-                "Speeds {}–{} km/h every {} km/h. Lift-off speeds refined to 0.05 km/h; \"none\" means no wheel lifts off in this range. Above a lift-off speed the linear model is no longer physical.",
-                s.speed_from_kmh, s.speed_to_kmh, s.speed_step_kmh
+                "Speeds {}–{} km/h every {} km/h{}. Lift-off speeds (linear tires) refined to 0.05 km/h; \"none\" means no wheel lifts off in this range. Above a lift-off speed the linear model is no longer physical.{}{}",
+                s.speed_from_kmh,
+                s.speed_to_kmh,
+                s.speed_step_kmh,
+                if self.grid_note.is_empty() { String::new() } else { format!(" (this chart: {})", self.grid_note) },
+                if s.enveloping == TireFilter::None { "" } else { " Tire enveloping makes the road a sampled profile: every speed is a simulated crossing (general engine, slower), so the grid is coarsened to 2 km/h, 10 km/h while dragging; the reference humps stay point contact." },
+                if self.figure() == Figure::Mtvv { " MTVV needs a time history per speed: the grid is coarsened to 5 km/h (10 km/h while dragging), linear tires." } else { "" },
             ),
         );
         let v = s.crossing_kmh;
@@ -1068,7 +1443,7 @@ impl App {
                 }
             }
         }
-        if past.is_empty() {
+        if past.is_empty() || self.design.settings.contact == Contact::Unilateral {
             set_hidden("physical", true);
         } else {
             set_text(
@@ -1129,12 +1504,17 @@ impl App {
                 color: if k == 0 { chart::CAR } else { chart::TRUCK },
                 sweep: &sw[k],
                 liftoff_kmh: self.liftoff[k],
-                references: self
-                    .ref_sweeps
-                    .iter()
-                    .filter(|(l, _)| self.design.settings.show_standard || l != "standard hump")
-                    .map(|(l, s)| (l.clone(), &s[k]))
-                    .collect(),
+                // References are point-contact sweeps of the shown figure; MTVV has none.
+                references: if figure == Figure::Mtvv {
+                    Vec::new()
+                } else {
+                    self.ref_sweeps
+                        .iter()
+                        .filter(|(l, _)| self.design.settings.show_standard || l != "standard hump")
+                        .map(|(l, s)| (l.clone(), &s[k]))
+                        .collect()
+                },
+                values: self.mtvv.as_ref().map(|m| m[k].as_slice()),
             })
             .collect();
         let s = &self.design.settings;
@@ -1146,6 +1526,17 @@ impl App {
                 above_g: s.desired_g,
             }),
         );
+        let mut ch = ch;
+        let mut notes = Vec::new();
+        if s.enveloping != TireFilter::None {
+            notes.push(format!("{} tires", s.enveloping.key().replace('_', " ")));
+        }
+        if !self.grid_note.is_empty() {
+            notes.push(self.grid_note.clone());
+        }
+        if !notes.is_empty() {
+            ch.title = format!("{} ({})", ch.title, notes.join(", "));
+        }
         let c = canvas("sweep-chart", 0.45, 320).ok_or("no sweep chart")?;
         draw_on(&c, |a| chart::draw_xy(a, &ch))?;
         Ok(())
@@ -1185,10 +1576,17 @@ impl App {
                     let i = Self::sample_at(c, t);
                     let empty = Vec::new();
                     let q = c.q.get(i).unwrap_or(&empty);
-                    let loads = [
+                    let mut loads = [
                         c.probes[probe::LOAD_FRONT].get(i).copied().unwrap_or(1.0),
                         c.probes[probe::LOAD_REAR].get(i).copied().unwrap_or(1.0),
                     ];
+                    // Unilateral tires: a flying wheel is marked, one on the road is not.
+                    if let Some(f) = &self.flights {
+                        for (w, load) in loads.iter_mut().enumerate() {
+                            let up = f[k].airborne[w].get(i).copied().unwrap_or(false);
+                            *load = if up { 0.0 } else { load.max(1.0) };
+                        }
+                    }
                     let wb = g.b1 + g.b2;
                     let view = chart::SideView {
                         geometry: &g,

@@ -4,7 +4,54 @@
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::model::{HalfCar, HalfTruck, Vehicle};
+use crate::profile::envelope::Enveloping;
 use crate::profile::{preset, Profile};
+use crate::sim::unilateral::Contact;
+
+/// Tire enveloping applied to the road before it reaches the tires (docs/beyond.md 3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TireFilter {
+    /// Point contact (the paper's model). The default.
+    #[default]
+    None,
+    /// Moving average over the contact length (car 0.12 m, truck 0.22 m).
+    MovingAverage,
+    /// Rigid disc of the tire's loaded radius (car 0.30 m, truck 0.50 m).
+    RigidDisc,
+}
+
+impl TireFilter {
+    /// Every filter, in menu order.
+    pub const ALL: [TireFilter; 3] = [
+        TireFilter::None,
+        TireFilter::MovingAverage,
+        TireFilter::RigidDisc,
+    ];
+
+    /// Menu value.
+    pub fn key(self) -> &'static str {
+        match self {
+            TireFilter::None => "none",
+            TireFilter::MovingAverage => "moving_average",
+            TireFilter::RigidDisc => "rigid_disc",
+        }
+    }
+
+    /// The filter of a menu value.
+    pub fn from_key(key: &str) -> Option<TireFilter> {
+        TireFilter::ALL.into_iter().find(|f| f.key() == key)
+    }
+
+    /// The core's filter for a vehicle kind ("car", "truck"); None for point contact.
+    pub fn for_vehicle(self, kind: &str) -> crate::error::Result<Option<Enveloping>> {
+        Ok(match self {
+            TireFilter::None => None,
+            TireFilter::MovingAverage => Some(Enveloping::moving_average_for(kind)?),
+            TireFilter::RigidDisc => Some(Enveloping::disc_for(kind)?),
+        })
+    }
+}
 
 /// Current format version of [`Design`].
 pub const VERSION: u32 = 1;
@@ -37,6 +84,11 @@ pub struct Settings {
     pub exaggeration: f64,
     /// Show the standard sinusoidal hump as a reference (default true).
     pub show_standard: bool,
+    /// Tire contact of the watched crossing: "linear" (the paper's bonded tires, default) or
+    /// "unilateral" (wheels leave the road). The lift-off speeds stay the linear model's.
+    pub contact: Contact,
+    /// Tire enveloping of the road for the crossing and the sweeps (default "none").
+    pub enveloping: TireFilter,
 }
 
 impl Default for Settings {
@@ -51,6 +103,8 @@ impl Default for Settings {
             figure: "seat".into(),
             exaggeration: 5.0,
             show_standard: true,
+            contact: Contact::Linear,
+            enveloping: TireFilter::None,
         }
     }
 }
