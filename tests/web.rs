@@ -113,3 +113,50 @@ fn the_sweep_chart_renders_into_a_canvas_in_the_dom() {
     )
     .is_err());
 }
+
+fn design_with_options() -> Design {
+    use hump::sim::unilateral::Contact;
+    use hump::web::state::TireFilter;
+    let mut d = sample_design();
+    d.settings.contact = Contact::Unilateral;
+    d.settings.enveloping = TireFilter::RigidDisc;
+    d.settings.figure = "mtvv".into();
+    d
+}
+
+#[wasm_bindgen_test]
+fn new_options_round_trip_through_the_url_hash_and_serde_wasm_bindgen() {
+    let d = design_with_options();
+    d.validate().unwrap();
+    assert_eq!(Design::from_hash(&d.to_hash()).unwrap(), Some(d.clone()));
+    let ser = serde_wasm_bindgen::Serializer::json_compatible();
+    let js = serde::Serialize::serialize(&d, &ser).unwrap();
+    let back: Design = serde_wasm_bindgen::from_value(js).unwrap();
+    assert_eq!(back, d);
+    let json = d.to_json();
+    assert!(json.contains(r#""contact": "unilateral""#), "{json}");
+    assert!(json.contains(r#""enveloping": "rigid_disc""#), "{json}");
+}
+
+#[wasm_bindgen_test]
+fn an_old_link_without_the_new_options_still_decodes_with_the_defaults() {
+    use hump::sim::unilateral::Contact;
+    use hump::web::state::TireFilter;
+    // A link as the page wrote it before the options existed: settings without `contact`
+    // and `enveloping`.
+    let mut v = serde_json::to_value(sample_design()).unwrap();
+    let settings = v["settings"].as_object_mut().unwrap();
+    settings.remove("contact");
+    settings.remove("enveloping");
+    assert!(!v.to_string().contains("enveloping"));
+    let hash = format!("#d={}", base64url_encode(v.to_string().as_bytes()));
+    let d = Design::from_hash(&hash).unwrap().unwrap();
+    assert_eq!(d.settings.contact, Contact::Linear);
+    assert_eq!(d.settings.enveloping, TireFilter::None);
+    assert_eq!(d.settings.crossing_kmh, 42.0);
+    // An unknown filter is refused with a message, not a panic.
+    let mut bad = serde_json::to_value(sample_design()).unwrap();
+    bad["settings"]["enveloping"] = serde_json::json!("sponge");
+    let hash = format!("#d={}", base64url_encode(bad.to_string().as_bytes()));
+    assert!(Design::from_hash(&hash).is_err());
+}

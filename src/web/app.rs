@@ -1059,11 +1059,7 @@ impl App {
         let figure = self.figure();
         let t0 = dom::now_ms();
         for (k, name) in NAMES.iter().enumerate() {
-            self.roads[k] = match s
-                .enveloping
-                .for_vehicle(name)
-                .map_err(|e| e.to_string())?
-            {
+            self.roads[k] = match s.enveloping.for_vehicle(name).map_err(|e| e.to_string())? {
                 None => None,
                 Some(env) => {
                     Some(envelope_with_step(&p, &env, ENVELOPE_STEP_M).map_err(|e| e.to_string())?)
@@ -1290,7 +1286,7 @@ impl App {
         };
         row(
             &mut html,
-            "peak seat acceleration (paper)",
+            "peak seat acc. (paper)",
             [0, 1].map(|k| {
                 let a = peak(&cr[k]);
                 format!("{a:.2} m/s² ({:.2} g)", a / crate::G)
@@ -1298,12 +1294,12 @@ impl App {
         );
         row(
             &mut html,
-            "a<sub>w</sub> (weighted RMS over the crossing + 1 s)",
+            "a<sub>w</sub> (weighted RMS, crossing + 1 s)",
             [0, 1].map(|k| format!("{:.3} m/s²", cf[k].a_w_ms2)),
         );
         row(
             &mut html,
-            "MTVV (running RMS, τ = 1 s)",
+            "MTVV (τ = 1 s)",
             [0, 1].map(|k| format!("<b>{:.3} m/s²</b>", cf[k].mtvv_ms2)),
         );
         row(
@@ -1320,16 +1316,16 @@ impl App {
         }));
         row(
             &mut html,
-            "comfort reaction of MTVV (Annex C)",
+            "reaction to MTVV",
             [0, 1].map(|k| bands_html(&cf[k].reactions_mtvv)),
         );
         row(
             &mut html,
-            "comfort reaction of a<sub>w</sub>",
+            "reaction to a<sub>w</sub>",
             [0, 1].map(|k| bands_html(&cf[k].reactions)),
         );
         html.push_str(
-            "</tbody></table><p class=\"note bands\">Annex C bands (m/s², they overlap): ",
+            "</tbody></table><p class=\"note bands\">ISO 2631-1 Annex C comfort reactions (m/s², the bands overlap): ",
         );
         for r in ComfortReaction::ALL {
             let (lo, hi) = r.range_ms2();
@@ -1534,10 +1530,24 @@ impl App {
         if !self.grid_note.is_empty() {
             notes.push(self.grid_note.clone());
         }
-        if !notes.is_empty() {
-            ch.title = format!("{} ({})", ch.title, notes.join(", "));
-        }
         let c = canvas("sweep-chart", 0.45, 320).ok_or("no sweep chart")?;
+        if !notes.is_empty() {
+            // A narrow chart has room for a short name and the notes only.
+            let name = if c.width() < 640 {
+                match figure {
+                    Figure::SeatAcc => "seat acc.",
+                    Figure::PitchAcc => "pitch acc.",
+                    Figure::Sws => "SWS",
+                    Figure::MinTireLoad => "tire load",
+                    Figure::Clearance => "clearance",
+                    Figure::Mtvv => "MTVV",
+                }
+                .to_string()
+            } else {
+                ch.title.clone()
+            };
+            ch.title = format!("{name} ({})", notes.join(", "));
+        }
         draw_on(&c, |a| chart::draw_xy(a, &ch))?;
         Ok(())
     }
@@ -1618,6 +1628,10 @@ impl App {
         let t = self.anim_t;
         if let Some(c) = canvas("history-chart", 0.62, 480) {
             let wide = c.width() >= 700;
+            // Narrow screens stack the six panels: give each a readable height.
+            if !wide && c.client_width() > 0 && c.height() != 6 * 210 {
+                c.set_height(6 * 210);
+            }
             let r = draw_on(&c, |area| {
                 let cells = if wide {
                     area.split_evenly((3, 2))
