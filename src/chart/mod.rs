@@ -210,12 +210,19 @@ pub fn draw_xy<DB: DrawingBackend>(
         .y_label_area_size(fs * 4)
         .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
         .map_err(err)?;
+    let (plot_w, _) = ctx.plotting_area().dim_in_pixel();
+    // The fine grid is one canvas stroke per line; small panels read better without it.
+    let light = if plot_w < 420 {
+        RGBColor(0xee, 0xee, 0xee).mix(0.0)
+    } else {
+        RGBColor(0xee, 0xee, 0xee).mix(1.0)
+    };
     ctx.configure_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
         .label_style((FONT, fs))
         .axis_desc_style((FONT, fs))
-        .light_line_style(RGBColor(0xee, 0xee, 0xee))
+        .light_line_style(light)
         .bold_line_style(RGBColor(0xd4, 0xd4, 0xd4))
         .x_labels(8)
         .y_labels(6)
@@ -239,6 +246,10 @@ pub fn draw_xy<DB: DrawingBackend>(
             if seg.is_empty() {
                 continue;
             }
+            let seg = match s.stroke {
+                Stroke::Points(_) => seg,
+                _ => decimate(seg, x_range, plot_w as usize),
+            };
             let annotated = match s.stroke {
                 Stroke::Solid(wd) => ctx
                     .draw_series(LineSeries::new(seg, color.stroke_width(wd)))
@@ -319,6 +330,42 @@ pub fn draw_xy<DB: DrawingBackend>(
         x: x_range,
         y: y_range,
     })
+}
+
+/// Thins a line to what `columns` pixel columns can show: in each column the first, the
+/// lowest, the highest and the last point, in order (peaks survive). Lines with at most two
+/// points per column are returned as they are.
+pub fn decimate(points: Vec<(f64, f64)>, x_range: (f64, f64), columns: usize) -> Vec<(f64, f64)> {
+    let columns = columns.max(1);
+    if points.len() <= 2 * columns {
+        return points;
+    }
+    let span = (x_range.1 - x_range.0).max(1e-300);
+    let column = |x: f64| (((x - x_range.0) / span) * columns as f64).floor() as i64;
+    let mut out = Vec::with_capacity(4 * columns + 4);
+    let mut i = 0;
+    while i < points.len() {
+        let c = column(points[i].0);
+        let mut j = i;
+        let (mut lo, mut hi) = (i, i);
+        while j + 1 < points.len() && column(points[j + 1].0) == c {
+            j += 1;
+            if points[j].1 < points[lo].1 {
+                lo = j;
+            }
+            if points[j].1 > points[hi].1 {
+                hi = j;
+            }
+        }
+        let (a, b) = if lo < hi { (lo, hi) } else { (hi, lo) };
+        for idx in [i, a, b, j] {
+            if out.last() != Some(&points[idx]) {
+                out.push(points[idx]);
+            }
+        }
+        i = j + 1;
+    }
+    out
 }
 
 /// Samples a profile over [−margin, L + margin]: x in m, h in cm.
@@ -444,16 +491,21 @@ pub enum Figure {
     MinTireLoad,
     /// Dynamic ground clearance (cm).
     Clearance,
+    /// ISO 2631-1 maximum transient vibration value of the seat (m/s²). It needs a time
+    /// history per speed: a sweep does not hold it, so the caller passes the values
+    /// ([`SweepLine::values`]); [`Figure::values`] gives NaN.
+    Mtvv,
 }
 
 impl Figure {
     /// Every figure, in menu order.
-    pub const ALL: [Figure; 5] = [
+    pub const ALL: [Figure; 6] = [
         Figure::SeatAcc,
         Figure::PitchAcc,
         Figure::Sws,
         Figure::MinTireLoad,
         Figure::Clearance,
+        Figure::Mtvv,
     ];
 
     /// Short key (menu values, CSV headers).
@@ -464,6 +516,7 @@ impl Figure {
             Figure::Sws => "sws",
             Figure::MinTireLoad => "tire",
             Figure::Clearance => "clearance",
+            Figure::Mtvv => "mtvv",
         }
     }
 
@@ -480,6 +533,7 @@ impl Figure {
             Figure::Sws => "suspension working space (cm)",
             Figure::MinTireLoad => "smallest tire load (kN)",
             Figure::Clearance => "smallest underbody gap (cm)",
+            Figure::Mtvv => "ISO 2631 MTVV of the seat (m/s²)",
         }
     }
 
@@ -494,6 +548,7 @@ impl Figure {
                 Figure::Sws => 100.0 * r.sws_m[0].max(r.sws_m[1]),
                 Figure::MinTireLoad => r.min_tire_load_n[0].min(r.min_tire_load_n[1]) / 1000.0,
                 Figure::Clearance => 100.0 * r.min_gap_m,
+                Figure::Mtvv => f64::NAN,
             })
             .collect()
     }
@@ -512,6 +567,9 @@ pub struct SweepLine<'a> {
     pub liftoff_kmh: Option<f64>,
     /// Reference sweeps (label, sweep), drawn dashed.
     pub references: Vec<(String, &'a SpeedSweep)>,
+    /// The figure's values at the sweep's speeds when the sweep does not hold them
+    /// ([`Figure::Mtvv`]); None: [`Figure::values`].
+    pub values: Option<&'a [f64]>,
 }
 
 /// The desired step of the paper's objective: 0 up to the design speed, `above_g` beyond.
@@ -553,7 +611,9 @@ pub fn sweep_chart(figure: Figure, lines: &[SweepLine<'_>], desired: Option<Desi
     }
     for line in lines {
         let x = line.sweep.speeds_kmh.clone();
-        let y = figure.values(line.sweep);
+        let y = line
+            .values
+            .map_or_else(|| figure.values(line.sweep), <[f64]>::to_vec);
         if let (Some(&a), Some(&b)) = (x.first(), x.last()) {
             x_range = Some(x_range.map_or((a, b), |(lo, hi)| (lo.min(a), hi.max(b))));
         }
@@ -590,7 +650,10 @@ pub fn sweep_chart(figure: Figure, lines: &[SweepLine<'_>], desired: Option<Desi
         );
     }
     let (y_lo, y_hi) = range_of(series.iter().flat_map(|s| s.y.iter())).unwrap_or((0.0, 1.0));
-    let y_lo = if figure == Figure::SeatAcc || figure == Figure::PitchAcc || figure == Figure::Sws {
+    let y_lo = if matches!(
+        figure,
+        Figure::SeatAcc | Figure::PitchAcc | Figure::Sws | Figure::Mtvv
+    ) {
         0.0
     } else {
         y_lo
@@ -1019,6 +1082,24 @@ mod tests {
         out
     }
 
+    #[test]
+    fn decimate_keeps_the_peaks_and_the_ends() {
+        let pts: Vec<(f64, f64)> = (0..=10_000)
+            .map(|i| {
+                let x = i as f64 / 10_000.0;
+                (x, (40.0 * x).sin() + if i == 4321 { 5.0 } else { 0.0 })
+            })
+            .collect();
+        let out = decimate(pts.clone(), (0.0, 1.0), 100);
+        assert!(out.len() <= 404, "{} points", out.len());
+        assert_eq!(out.first(), pts.first());
+        assert_eq!(out.last(), pts.last());
+        assert!(out.iter().any(|p| *p == pts[4321]), "the spike survives");
+        assert!(out.windows(2).all(|w| w[0].0 <= w[1].0), "in order");
+        let short = pts[..150].to_vec();
+        assert_eq!(decimate(short.clone(), (0.0, 1.0), 100), short);
+    }
+
     /// The text nodes of an SVG document, trimmed.
     fn texts(svg: &str) -> Vec<String> {
         svg.split('>')
@@ -1053,6 +1134,7 @@ mod tests {
                     sweep: &sc,
                     liftoff_kmh: lc.or(Some(50.0)),
                     references: vec![],
+                    values: None,
                 },
                 SweepLine {
                     name: "truck",
@@ -1060,6 +1142,7 @@ mod tests {
                     sweep: &st,
                     liftoff_kmh: lt,
                     references: vec![],
+                    values: None,
                 },
             ],
             Some(Desired {
