@@ -23,7 +23,12 @@ fn check_vehicle(name: &str, speeds: &[f64]) {
             let r = common::reference(ev.model(), &p.profile, s / 3.6, t_end, 1e-10, 2.5e-4);
             let general = run.extremes().abs_max[probe::SEAT_ACC];
             let report = ev.report(&p.profile, s).unwrap();
-            for (engine, got) in [("general", general), ("report", report.peak_seat_acc_ms2)] {
+            let seat_only = ev.peak_seat(&p.profile, s).unwrap();
+            for (engine, got) in [
+                ("general", general),
+                ("report", report.peak_seat_acc_ms2),
+                ("seat-only", seat_only),
+            ] {
                 let err = (got / r.peak_seat_acc - 1.0).abs();
                 if err > worst.0 {
                     worst = (err, format!("{engine} {} at {s} km/h", p.name));

@@ -14,7 +14,7 @@ pub struct Preset {
     pub name: &'static str,
     /// Human title, e.g. "UK round-top hump".
     pub title: &'static str,
-    /// Where the dimensions come from, tagged [V] / [E] / paper.
+    /// Where the dimensions come from, tagged `[V]` / `[E]` / paper.
     pub source: &'static str,
     /// The shape, SI units.
     pub profile: Profile,

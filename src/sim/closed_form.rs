@@ -443,9 +443,16 @@ impl Modal {
             probes.iter().position(|&q| q == probe::LOAD_REAR),
         ];
         let mut j = 0usize;
+        // The seat acceleration is smooth across wheel entries and exits, so the seat-only
+        // path samples the grid alone; tire loads (and the accelerations of bodies tied to a
+        // wheel) kink or jump there, so the other paths also sample both sides of each edge.
+        let exact_edges = want != Want::Seat;
+        let mut prev_t = [f64::NAN; 2];
         for (si, seg) in segs.iter().enumerate() {
-            for l in last.iter_mut() {
-                *l = (f64::NAN, f64::NAN);
+            if exact_edges {
+                for l in last.iter_mut() {
+                    *l = (f64::NAN, f64::NAN);
+                }
             }
             let set = |t: f64, pre: &mut [f64], pim: &mut [f64]| {
                 for (u, &(k, _)) in self.upper.iter().enumerate() {
@@ -472,11 +479,13 @@ impl Modal {
             while (j as f64) * dt <= seg.ta {
                 j += 1;
             }
-            let mut tj = seg.ta;
-            let mut prev_t = [f64::NAN; 2];
+            let mut tj = if exact_edges { seg.ta } else { j as f64 * dt };
+            if tj >= seg.tb {
+                continue;
+            }
             set(tj, &mut pre, &mut pim);
             let mut count = 0usize;
-            let mut first = true;
+            let mut first = exact_edges;
             loop {
                 for pi in 0..np {
                     let sum = offsets[pi] + pre[pi * nph..(pi + 1) * nph].iter().sum::<f64>();
@@ -544,6 +553,9 @@ impl Modal {
                     tj = j as f64 * dt;
                 }
                 if tj >= seg.tb {
+                    if !exact_edges {
+                        break;
+                    }
                     tj = seg.tb;
                     set(tj, &mut pre, &mut pim);
                 }
@@ -577,8 +589,17 @@ impl Modal {
             if (is_min && ys > cut) || (!is_min && ys.abs() < cut) {
                 continue;
             }
-            let seg = &segs[si];
+            // Without edge samples (seat only) the peak may sit across an edge: evaluate in the
+            // segment that holds t.
+            let seg_at = |t: f64| -> &Segment {
+                if exact_edges {
+                    &segs[si]
+                } else {
+                    segs.iter().rev().find(|g| g.ta <= t).unwrap_or(&segs[si])
+                }
+            };
             let exact = |t: f64| -> (f64, f64, f64) {
+                let seg = seg_at(t);
                 let (mut y0, mut y1, mut y2) = (offsets[pi], 0.0, 0.0);
                 let w = &wup[pi * nu..(pi + 1) * nu];
                 for (u, &(k, _)) in self.upper.iter().enumerate() {
@@ -599,8 +620,14 @@ impl Modal {
                 }
                 (y0, y1, y2)
             };
-            let (lo, hi) = ((tc - dt).max(seg.ta), (tc + dt).min(seg.tb));
-            // Newton on y' = 0 from the sample, kept inside the sample's neighbourhood.
+            let (lo, hi) = if exact_edges {
+                ((tc - dt).max(segs[si].ta), (tc + dt).min(segs[si].tb))
+            } else {
+                (tc - dt, tc + dt)
+            };
+            // Newton on y' = 0 from the sample, kept inside the sample's neighbourhood; once the
+            // step is small, the Taylor value at the vertex ends it (error of the order of the
+            // third derivative times step³).
             let mut t = tc;
             let mut best = ys;
             for _ in 0..6 {
@@ -608,14 +635,20 @@ impl Modal {
                 if (is_min && y0 < best) || (!is_min && y0.abs() > best.abs()) {
                     best = y0;
                 }
-                if d2 == 0.0 {
+                // An extremum of the right kind: a maximum of |y| (y'' against y) or a minimum.
+                let right_kind = if is_min { d2 > 0.0 } else { d2 * y0 < 0.0 };
+                if !right_kind {
                     break;
                 }
-                let tn = (t - d1 / d2).clamp(lo, hi);
-                if (tn - t).abs() < 1e-7 * dt {
+                let step = -d1 / d2;
+                if step.abs() < 0.02 * dt && t + step >= lo && t + step <= hi {
+                    let yv = y0 + 0.5 * d1 * step;
+                    if (is_min && yv < best) || (!is_min && yv.abs() > best.abs()) {
+                        best = yv;
+                    }
                     break;
                 }
-                t = tn;
+                t = (t + step).clamp(lo, hi);
             }
             if is_min {
                 if best < ex.min[p] {

@@ -568,11 +568,20 @@ impl Crossing {
         let mut trackers = vec![closed_form::Tracker::new(); self.probes.len()];
         for (p, series) in self.probes.iter().enumerate() {
             let tr = &mut trackers[p];
+            // A parabola is fitted to the sample and the two before it: all three must lie
+            // strictly inside a stretch where no wheel is on the hump.
+            let free =
+                |t: f64| t > self.rear_exit_s || (t > self.front_exit_s && t < self.rear_entry_s);
             for (i, &y) in series.iter().enumerate() {
                 let t = self.t[i];
-                let free =
-                    t >= self.rear_exit_s || (t >= self.front_exit_s && t <= self.rear_entry_s);
-                tr.push(t, y, &mut ex.abs_max[p], &mut ex.min[p], smooth(p) || free);
+                let all_free = i >= 2 && free(t) && free(self.t[i - 1]) && free(self.t[i - 2]);
+                tr.push(
+                    t,
+                    y,
+                    &mut ex.abs_max[p],
+                    &mut ex.min[p],
+                    smooth(p) || all_free,
+                );
             }
         }
         for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR]
