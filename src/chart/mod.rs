@@ -22,6 +22,8 @@ use crate::profile::Profile;
 use crate::sim::{probe, Crossing};
 use crate::G;
 
+pub mod convergence;
+
 /// Colour of the car in every chart.
 pub const CAR: RGBColor = RGBColor(0x1f, 0x5f, 0xbf);
 /// Colour of the truck in every chart.
