@@ -53,7 +53,7 @@ run_e2e_tests
 # The browser tests build the library alone, as the bundle does (--no-default-features drops
 # the native `hump` bin, whose wasm32 file would collide with the library's).
 step "browser tests ($WASM_TARGET, headless Chromium)"
-cargo test --target "$WASM_TARGET" --no-default-features --test web --test web_core
+cargo test --target "$WASM_TARGET" --no-default-features --test web --test web_core --test web_optim
 
 # Last, so that the closing lines are the test runner's summary.
 step "native tests (unit, integration, doc)"

@@ -119,6 +119,22 @@ pub fn mount() -> Result<(), JsValue> {
     Ok(())
 }
 
+/// A copy of the current design (the optimize panel reads the vehicles and settings).
+pub(crate) fn current_design() -> Option<Design> {
+    with_app(|app| app.design.clone())
+}
+
+/// Puts `profile` into the design and the sliders via [`App::replace_design`] (the optimize
+/// panel's "use this design"). False when the app is not mounted or busy.
+pub(crate) fn use_profile(profile: Profile) -> bool {
+    with_app(|app| {
+        let mut d = app.design.clone();
+        d.profile = profile;
+        app.replace_design(d);
+    })
+    .is_some()
+}
+
 /// The design of the link, else the saved one, else the default; with a note on what failed.
 fn initial_design() -> (Design, String) {
     let hash = dom::window()

@@ -11,6 +11,7 @@
 
 mod app;
 mod dom;
+pub mod optimize;
 pub mod state;
 
 use wasm_bindgen::prelude::*;
@@ -33,6 +34,7 @@ pub fn start() -> Result<(), JsValue> {
         dom::set_text("message", &format!("The page could not start: {text}"));
         return Err(e);
     }
+    optimize::mount();
     expose_bench()?;
     mark_ready()?;
     run_bench_from_query();

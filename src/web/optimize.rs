@@ -1,0 +1,932 @@
+//! The optimize panel (issue 4 item 4): the paper's weight cases or custom weights, the
+//! paper's GA or differential evolution with their settings, constraints, a seed; Start, Stop,
+//! Resume; progress, a convergence chart, the best hump so far beside the standard hump, and
+//! "use this design", which puts the result into the sliders.
+//!
+//! The page stays responsive while a run goes on: [`SliceRunner::slice`] does generations until
+//! a time budget (8 ms) is spent (at least one, even when one generation takes longer), and the
+//! panel runs one slice per animation frame. The clock (`performance.now()`) is read here only;
+//! the optimizer core never reads it.
+//!
+//! The pure parts ([`PanelInput::plan`], [`parse_weights`], [`SliceRunner`]) are tested in the
+//! browser by tests/web_optim.rs.
+
+use std::cell::RefCell;
+use std::fmt::Write as _;
+
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{HtmlButtonElement, HtmlCanvasElement, HtmlInputElement};
+
+use super::dom::{self, by_id, set_hidden, set_text};
+use crate::chart::convergence::{draw_convergence, Convergence};
+use crate::chart::{self, ProfileOverlays};
+use crate::metrics::Evaluator;
+use crate::optim::de::DeSettings;
+use crate::optim::ga::GaSettings;
+use crate::optim::objective::{Constraints, HumpProblem, HumpSettings, UK_HEIGHT_ENVELOPE_M};
+use crate::optim::report::PAPER_CASES;
+use crate::optim::saved::SavedRun;
+use crate::optim::{Best, Problem};
+use crate::profile::Profile;
+use crate::G;
+
+/// Time budget of one slice of generations, ms (half a 60 Hz frame).
+pub const SLICE_BUDGET_MS: f64 = 8.0;
+
+/// Largest population the panel accepts.
+pub const MAX_POPULATION: usize = 1000;
+/// Largest generation limit the panel accepts.
+pub const MAX_GENERATIONS: usize = 100_000;
+
+/// Parses custom weights `q1,q2,q3,q4` (commas, semicolons or spaces between them).
+pub fn parse_weights(text: &str) -> Result<[f64; 4], String> {
+    let parts: Vec<&str> = text
+        .split(|c: char| c == ',' || c == ';' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .collect();
+    if parts.len() != 4 {
+        return Err(format!(
+            "custom weights: need 4 numbers q1,q2,q3,q4 (got {} in `{}`)",
+            parts.len(),
+            text.trim()
+        ));
+    }
+    let mut q = [0.0; 4];
+    for (i, p) in parts.iter().enumerate() {
+        let v: f64 = p
+            .parse()
+            .map_err(|_| format!("custom weights: q{} = `{p}` is not a number", i + 1))?;
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(format!("custom weights: q{} = {p} must be ≥ 0", i + 1));
+        }
+        q[i] = v;
+    }
+    if q.iter().all(|&v| v == 0.0) {
+        return Err("custom weights: not all four may be 0".into());
+    }
+    Ok(q)
+}
+
+/// The weights of a case: "1", "2", "3" (the paper's Table 5) or "custom" (`custom` parsed).
+pub fn case_weights(case: &str, custom: &str) -> Result<[f64; 4], String> {
+    match case {
+        "1" => Ok(PAPER_CASES[0]),
+        "2" => Ok(PAPER_CASES[1]),
+        "3" => Ok(PAPER_CASES[2]),
+        "custom" => parse_weights(custom),
+        other => Err(format!("unknown weight case `{other}`")),
+    }
+}
+
+/// An input the user has to correct: the id of the input and what is wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldError {
+    /// Id of the offending input.
+    pub field: &'static str,
+    /// The message shown beside the panel.
+    pub message: String,
+}
+
+fn bad(field: &'static str, message: impl Into<String>) -> FieldError {
+    FieldError {
+        field,
+        message: message.into(),
+    }
+}
+
+/// The optimizer a plan runs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Optimizer {
+    /// The paper's GA.
+    Ga(GaSettings),
+    /// Differential evolution.
+    De(DeSettings),
+}
+
+impl Optimizer {
+    /// The generation limit.
+    pub fn max_generations(&self) -> usize {
+        match self {
+            Optimizer::Ga(s) => s.maxgen,
+            Optimizer::De(s) => s.maxgen,
+        }
+    }
+}
+
+/// What Start runs: validated problem and optimizer settings and the seed (None: draw one).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunPlan {
+    /// The hump problem's settings.
+    pub problem: HumpSettings,
+    /// The optimizer and its settings.
+    pub optimizer: Optimizer,
+    /// The seed typed in, if any.
+    pub seed: Option<u64>,
+}
+
+/// The panel's form as typed (strings as they are in the inputs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelInput {
+    /// "1", "2", "3" or "custom".
+    pub case: String,
+    /// Custom weights `q1,q2,q3,q4`.
+    pub custom_weights: String,
+    /// "ga" or "de".
+    pub algorithm: String,
+    /// NIND (GA) or NP (DE).
+    pub population: String,
+    /// Generation limit.
+    pub generations: String,
+    /// GGAP (GA).
+    pub ggap: String,
+    /// PRECI, bits per variable (GA).
+    pub preci: String,
+    /// F (DE).
+    pub f: String,
+    /// CR (DE).
+    pub cr: String,
+    /// No dip below the road.
+    pub no_dip: bool,
+    /// The UK height envelope 25–100 mm.
+    pub envelope: bool,
+    /// Minimum length, m (empty: none).
+    pub min_length_m: String,
+    /// Minimum lift-off speed of the car, km/h (empty: none).
+    pub min_liftoff_car_kmh: String,
+    /// Minimum lift-off speed of the truck, km/h (empty: none).
+    pub min_liftoff_truck_kmh: String,
+    /// Seed (empty: draw one).
+    pub seed: String,
+}
+
+impl Default for PanelInput {
+    /// Case I, the paper's GA with a quick 100 generations.
+    fn default() -> Self {
+        PanelInput {
+            case: "1".into(),
+            custom_weights: "1, 1, 1, 1".into(),
+            algorithm: "ga".into(),
+            population: "30".into(),
+            generations: "100".into(),
+            ggap: "0.9".into(),
+            preci: "24".into(),
+            f: "0.5".into(),
+            cr: "0.9".into(),
+            no_dip: false,
+            envelope: false,
+            min_length_m: String::new(),
+            min_liftoff_car_kmh: String::new(),
+            min_liftoff_truck_kmh: String::new(),
+            seed: String::new(),
+        }
+    }
+}
+
+fn whole(
+    field: &'static str,
+    what: &str,
+    text: &str,
+    lo: usize,
+    hi: usize,
+) -> Result<usize, FieldError> {
+    let t = text.trim();
+    match t.parse::<usize>() {
+        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        _ => Err(bad(
+            field,
+            format!("{what}: must be a whole number from {lo} to {hi} (got `{t}`)"),
+        )),
+    }
+}
+
+fn real(
+    field: &'static str,
+    what: &str,
+    text: &str,
+    ok: impl Fn(f64) -> bool,
+    range: &str,
+) -> Result<f64, FieldError> {
+    let t = text.trim();
+    match t.replace(',', ".").parse::<f64>() {
+        Ok(v) if v.is_finite() && ok(v) => Ok(v),
+        Ok(_) => Err(bad(field, format!("{what}: must be {range} (got {t})"))),
+        Err(_) => Err(bad(field, format!("{what}: `{t}` is not a number"))),
+    }
+}
+
+fn optional(
+    field: &'static str,
+    what: &str,
+    text: &str,
+    hi: f64,
+    unit: &str,
+) -> Result<Option<f64>, FieldError> {
+    if text.trim().is_empty() {
+        return Ok(None);
+    }
+    real(
+        field,
+        what,
+        text,
+        |v| v > 0.0 && v <= hi,
+        &format!("> 0 and ≤ {hi} {unit}, or empty for none"),
+    )
+    .map(Some)
+}
+
+impl PanelInput {
+    /// Validates the form into a plan. `design_kmh` and `desired_ms2` are the design speed and
+    /// the desired value above it (the page's settings of section 2).
+    pub fn plan(&self, design_kmh: f64, desired_ms2: f64) -> Result<RunPlan, FieldError> {
+        let weights =
+            case_weights(&self.case, &self.custom_weights).map_err(|m| bad("opt-weights", m))?;
+        let generations = whole(
+            "opt-generations",
+            "Generations",
+            &self.generations,
+            1,
+            MAX_GENERATIONS,
+        )?;
+        let optimizer = match self.algorithm.as_str() {
+            "ga" => Optimizer::Ga(GaSettings {
+                nind: whole(
+                    "opt-population",
+                    "Population",
+                    &self.population,
+                    2,
+                    MAX_POPULATION,
+                )?,
+                maxgen: generations,
+                ggap: real(
+                    "opt-ggap",
+                    "GGAP",
+                    &self.ggap,
+                    |v| v > 0.0 && v <= 1.0,
+                    "in (0, 1]",
+                )?,
+                preci: whole("opt-preci", "PRECI (bits per variable)", &self.preci, 1, 52)?,
+                ..GaSettings::default()
+            }),
+            "de" => Optimizer::De(DeSettings {
+                np: whole(
+                    "opt-population",
+                    "Population",
+                    &self.population,
+                    4,
+                    MAX_POPULATION,
+                )?,
+                maxgen: generations,
+                f: real("opt-f", "F", &self.f, |v| v > 0.0 && v <= 2.0, "in (0, 2]")?,
+                cr: real(
+                    "opt-cr",
+                    "CR",
+                    &self.cr,
+                    |v| (0.0..=1.0).contains(&v),
+                    "in [0, 1]",
+                )?,
+                ..DeSettings::default()
+            }),
+            other => return Err(bad("opt-algorithm", format!("unknown algorithm `{other}`"))),
+        };
+        let defaults = HumpSettings::default();
+        let max_length = defaults.length_bounds_m.1;
+        let constraints = Constraints {
+            no_dip: self.no_dip,
+            height_envelope_m: self.envelope.then_some(UK_HEIGHT_ENVELOPE_M),
+            min_length_m: optional(
+                "opt-min-length",
+                "Minimum length",
+                &self.min_length_m,
+                max_length,
+                "m",
+            )?,
+            min_liftoff_car_kmh: optional(
+                "opt-liftoff-car",
+                "Minimum lift-off speed, car",
+                &self.min_liftoff_car_kmh,
+                400.0,
+                "km/h",
+            )?,
+            min_liftoff_truck_kmh: optional(
+                "opt-liftoff-truck",
+                "Minimum lift-off speed, truck",
+                &self.min_liftoff_truck_kmh,
+                400.0,
+                "km/h",
+            )?,
+        };
+        let seed = match self.seed.trim() {
+            "" => None,
+            t => Some(t.parse::<u64>().map_err(|_| {
+                bad(
+                    "opt-seed",
+                    format!("Seed: `{t}` is not a whole number ≥ 0 (leave it empty to draw one)"),
+                )
+            })?),
+        };
+        let problem = HumpSettings {
+            weights,
+            design_speed_kmh: design_kmh,
+            desired_above_ms2: desired_ms2,
+            constraints,
+            ..defaults
+        };
+        problem
+            .validate()
+            .map_err(|e| bad("opt-weights", format!("problem settings: {e}")))?;
+        Ok(RunPlan {
+            problem,
+            optimizer,
+            seed,
+        })
+    }
+}
+
+/// Where a run is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunStatus {
+    /// Generations are being run slice by slice.
+    Running,
+    /// Stopped by the user; Resume continues exactly.
+    Stopped,
+    /// The stop rule holds (generation limit or target reached).
+    Finished,
+    /// A generation failed (the message).
+    Failed(String),
+}
+
+/// Progress figures for the bar and the status line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Progress {
+    /// Generations completed.
+    pub generation: usize,
+    /// The generation limit.
+    pub max_generation: usize,
+    /// Objective evaluations so far.
+    pub evaluations: usize,
+    /// Wall time while running, ms (pauses excluded).
+    pub elapsed_ms: f64,
+    /// Estimated time left, ms (None before the first timed generation).
+    pub remaining_ms: Option<f64>,
+}
+
+/// A run advanced in time-boxed slices.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SliceRunner {
+    /// The run: problem settings, optimizer settings and state (serialisable).
+    pub run: SavedRun,
+    /// Where it is.
+    pub status: RunStatus,
+    elapsed_ms: f64,
+    timed_generations: usize,
+    last_tick: Option<f64>,
+}
+
+impl SliceRunner {
+    /// Starts a run of `plan` on `problem` from `seed` (evaluates the initial population).
+    pub fn start<P: Problem + ?Sized>(
+        plan: &RunPlan,
+        problem: &P,
+        seed: u64,
+    ) -> Result<SliceRunner, String> {
+        let run = match &plan.optimizer {
+            Optimizer::Ga(s) => SavedRun::new_ga(plan.problem.clone(), s.clone(), problem, seed),
+            Optimizer::De(s) => SavedRun::new_de(plan.problem.clone(), s.clone(), problem, seed),
+        }
+        .map_err(|e| e.to_string())?;
+        Ok(Self::from_run(run))
+    }
+
+    /// Continues a saved run (status Stopped, or Finished when its stop rule holds).
+    pub fn from_run(run: SavedRun) -> SliceRunner {
+        let status = if run.finished() {
+            RunStatus::Finished
+        } else {
+            RunStatus::Running
+        };
+        SliceRunner {
+            run,
+            status,
+            elapsed_ms: 0.0,
+            timed_generations: 0,
+            last_tick: None,
+        }
+    }
+
+    /// Runs generations until `budget_ms` of `now()` have passed, at least one (when running
+    /// and not finished). Returns how many it ran.
+    pub fn slice<P: Problem + ?Sized>(
+        &mut self,
+        problem: &P,
+        budget_ms: f64,
+        now: &mut dyn FnMut() -> f64,
+    ) -> usize {
+        if self.status != RunStatus::Running {
+            return 0;
+        }
+        let start = now();
+        let mut done = 0;
+        let mut t = start;
+        while !self.run.finished() && (done == 0 || t - start < budget_ms) {
+            if let Err(e) = self.run.step(problem) {
+                self.status = RunStatus::Failed(e.to_string());
+                break;
+            }
+            done += 1;
+            t = now();
+        }
+        self.elapsed_ms += t - self.last_tick.unwrap_or(start);
+        self.last_tick = Some(t);
+        self.timed_generations += done;
+        if self.status == RunStatus::Running && self.run.finished() {
+            self.status = RunStatus::Finished;
+            self.last_tick = None;
+        }
+        done
+    }
+
+    /// Stops (pauses) a running run; the state is kept.
+    pub fn stop(&mut self) {
+        if self.status == RunStatus::Running {
+            self.status = RunStatus::Stopped;
+            self.last_tick = None;
+        }
+    }
+
+    /// Resumes a stopped or finished run, with a new generation limit if given. Err when the
+    /// run cannot go on (limit reached, or it failed).
+    pub fn resume(&mut self, max_generations: Option<usize>) -> Result<(), String> {
+        if let RunStatus::Failed(e) = &self.status {
+            return Err(format!("the run failed ({e}); start a new one"));
+        }
+        if let Some(m) = max_generations {
+            self.run.set_max_generations(m);
+        }
+        if self.run.finished() {
+            self.status = RunStatus::Finished;
+            return Err(format!(
+                "the run has finished at generation {}; raise Generations above it to continue",
+                self.run.generation()
+            ));
+        }
+        self.status = RunStatus::Running;
+        self.last_tick = None;
+        Ok(())
+    }
+
+    /// The generation limit.
+    pub fn max_generations(&self) -> usize {
+        match &self.run.run {
+            crate::optim::saved::RunState::Ga { settings, .. } => settings.maxgen,
+            crate::optim::saved::RunState::De { settings, .. } => settings.maxgen,
+        }
+    }
+
+    /// Progress figures.
+    pub fn progress(&self) -> Progress {
+        let generation = self.run.generation();
+        let max_generation = self.max_generations();
+        let remaining_ms = (self.timed_generations > 0).then(|| {
+            self.elapsed_ms / self.timed_generations as f64
+                * max_generation.saturating_sub(generation) as f64
+        });
+        Progress {
+            generation,
+            max_generation,
+            evaluations: self.run.evaluations(),
+            elapsed_ms: self.elapsed_ms,
+            remaining_ms,
+        }
+    }
+
+    /// The best individual so far.
+    pub fn best(&self) -> Option<Best> {
+        self.run.best().ok()
+    }
+
+    /// The history of generation reports.
+    pub fn history(&self) -> &[crate::optim::GenerationReport] {
+        match &self.run.run {
+            crate::optim::saved::RunState::Ga { state, .. } => &state.history,
+            crate::optim::saved::RunState::De { state, .. } => &state.history,
+        }
+    }
+}
+
+/// "1 min 05 s", "12.3 s".
+pub fn fmt_duration(ms: f64) -> String {
+    let s = ms.max(0.0) / 1000.0;
+    if s < 60.0 {
+        format!("{s:.1} s")
+    } else {
+        let m = (s / 60.0).floor();
+        format!("{m:.0} min {:02.0} s", (s - 60.0 * m).floor())
+    }
+}
+
+/// The Fourier hump of a design vector [a1..aN, L].
+pub fn profile_of(x: &[f64]) -> Option<Profile> {
+    let (l, a) = x.split_last()?;
+    Some(Profile::Fourier {
+        coefficients_m: a.to_vec(),
+        length_m: *l,
+    })
+}
+
+// ---------------------------------------------------------------- the page
+
+struct Panel {
+    runner: Option<SliceRunner>,
+    problem: Option<HumpProblem>,
+    frame_pending: bool,
+}
+
+thread_local! {
+    static PANEL: RefCell<Option<Panel>> = const { RefCell::new(None) };
+    static SLICE_CB: RefCell<Option<Closure<dyn FnMut(f64)>>> = const { RefCell::new(None) };
+}
+
+fn with_panel<R>(f: impl FnOnce(&mut Panel) -> R) -> Option<R> {
+    PANEL.with(|cell| {
+        let mut guard = cell.try_borrow_mut().ok()?;
+        guard.as_mut().map(f)
+    })
+}
+
+const FIELDS: [&str; 11] = [
+    "opt-weights",
+    "opt-population",
+    "opt-generations",
+    "opt-ggap",
+    "opt-preci",
+    "opt-f",
+    "opt-cr",
+    "opt-min-length",
+    "opt-liftoff-car",
+    "opt-liftoff-truck",
+    "opt-seed",
+];
+
+fn checked(id: &str) -> bool {
+    by_id::<HtmlInputElement>(id).is_some_and(|i| i.checked())
+}
+
+fn read_input() -> PanelInput {
+    let v = |id: &str| dom::input_value(id).unwrap_or_default();
+    PanelInput {
+        case: dom::select_value("opt-case").unwrap_or_default(),
+        custom_weights: v("opt-weights"),
+        algorithm: dom::select_value("opt-algorithm").unwrap_or_default(),
+        population: v("opt-population"),
+        generations: v("opt-generations"),
+        ggap: v("opt-ggap"),
+        preci: v("opt-preci"),
+        f: v("opt-f"),
+        cr: v("opt-cr"),
+        no_dip: checked("opt-no-dip"),
+        envelope: checked("opt-envelope"),
+        min_length_m: v("opt-min-length"),
+        min_liftoff_car_kmh: v("opt-liftoff-car"),
+        min_liftoff_truck_kmh: v("opt-liftoff-truck"),
+        seed: v("opt-seed"),
+    }
+}
+
+fn say(text: &str) {
+    set_text("opt-message", text);
+    set_hidden("opt-message", text.is_empty());
+}
+
+fn show_error(e: &FieldError) {
+    for f in FIELDS {
+        dom::mark_invalid(f, f == e.field);
+    }
+    say(&e.message);
+}
+
+fn clear_errors() {
+    for f in FIELDS {
+        dom::mark_invalid(f, false);
+    }
+    say("");
+}
+
+fn set_disabled(id: &str, disabled: bool) {
+    if let Some(b) = by_id::<HtmlButtonElement>(id) {
+        b.set_disabled(disabled);
+    }
+}
+
+/// Mounts the panel if the page has it (`<section id="optimize">`).
+pub fn mount() {
+    if by_id::<web_sys::Element>("optimize").is_none() {
+        return;
+    }
+    PANEL.with(|c| {
+        *c.borrow_mut() = Some(Panel {
+            runner: None,
+            problem: None,
+            frame_pending: false,
+        })
+    });
+    SLICE_CB.with(|c| {
+        *c.borrow_mut() = Some(Closure::new(|_ts: f64| {
+            with_panel(|p| p.on_frame());
+        }))
+    });
+    let d = PanelInput::default();
+    for (id, value) in [
+        ("opt-weights", &d.custom_weights),
+        ("opt-population", &d.population),
+        ("opt-generations", &d.generations),
+        ("opt-ggap", &d.ggap),
+        ("opt-preci", &d.preci),
+        ("opt-f", &d.f),
+        ("opt-cr", &d.cr),
+    ] {
+        dom::set_input(id, value);
+    }
+    dom::listen_id("opt-case", "change", |_| on_form_change());
+    dom::listen_id("opt-algorithm", "change", |_| on_form_change());
+    dom::listen_id("opt-start", "click", |_| {
+        with_panel(|p| p.start());
+    });
+    dom::listen_id("opt-stop", "click", |_| {
+        with_panel(|p| p.stop());
+    });
+    dom::listen_id("opt-resume", "click", |_| {
+        with_panel(|p| p.resume());
+    });
+    dom::listen_id("opt-use", "click", |_| {
+        let best = with_panel(|p| p.runner.as_ref().and_then(|r| r.best())).flatten();
+        match best.and_then(|b| profile_of(&b.x)) {
+            Some(profile) => {
+                if super::app::use_profile(profile) {
+                    say("");
+                    if let Some(e) = by_id::<web_sys::Element>("shape") {
+                        e.scroll_into_view();
+                    }
+                } else {
+                    say("The page is busy; try again.");
+                }
+            }
+            None => say("No result yet: start a run first."),
+        }
+    });
+    on_form_change();
+    with_panel(|p| p.draw());
+}
+
+fn on_form_change() {
+    let custom = dom::select_value("opt-case").as_deref() == Some("custom");
+    set_hidden("opt-weights-box", !custom);
+    let de = dom::select_value("opt-algorithm").as_deref() == Some("de");
+    set_hidden("opt-ga-fields", de);
+    set_hidden("opt-de-fields", !de);
+    clear_errors();
+}
+
+fn draw_seed() -> Result<u64, String> {
+    // Nine digits: short enough to type in again, and a run is repeatable from any seed.
+    getrandom::u64()
+        .map(|s| s % 1_000_000_000)
+        .map_err(|e| format!("cannot draw a seed: {e}"))
+}
+
+/// A canvas sized to its displayed width (height from `aspect`, at least `min_h`).
+fn sized_canvas(id: &str, aspect: f64, min_h: u32) -> Option<HtmlCanvasElement> {
+    let c = by_id::<HtmlCanvasElement>(id)?;
+    let w = c.client_width();
+    if w > 0 {
+        let w = w as u32;
+        let h = ((f64::from(w) * aspect) as u32).max(min_h);
+        if c.width() != w {
+            c.set_width(w);
+        }
+        if c.height() != h {
+            c.set_height(h);
+        }
+    }
+    Some(c)
+}
+
+impl Panel {
+    fn start(&mut self) {
+        let input = read_input();
+        let Some(design) = super::app::current_design() else {
+            say("The page is busy; try again.");
+            return;
+        };
+        let s = &design.settings;
+        let plan = match input.plan(s.design_kmh, s.desired_g * G) {
+            Ok(p) => p,
+            Err(e) => {
+                show_error(&e);
+                return;
+            }
+        };
+        clear_errors();
+        let seed = match plan.seed.map_or_else(draw_seed, Ok) {
+            Ok(s) => s,
+            Err(e) => {
+                say(&e);
+                return;
+            }
+        };
+        let built = (|| -> Result<(HumpProblem, SliceRunner), String> {
+            let car = Evaluator::new(&design.vehicles.car).map_err(|e| e.to_string())?;
+            let truck = Evaluator::new(&design.vehicles.truck).map_err(|e| e.to_string())?;
+            let problem =
+                HumpProblem::new(plan.problem.clone(), car, truck).map_err(|e| e.to_string())?;
+            let runner = SliceRunner::start(&plan, &problem, seed)?;
+            Ok((problem, runner))
+        })();
+        match built {
+            Ok((problem, runner)) => {
+                set_text(
+                    "opt-seed-used",
+                    &format!("Seed {seed} — type it into Seed to repeat this run."),
+                );
+                self.problem = Some(problem);
+                self.runner = Some(runner);
+                self.schedule();
+            }
+            Err(e) => say(&format!("The run could not start: {e}")),
+        }
+        self.draw();
+    }
+
+    fn stop(&mut self) {
+        if let Some(r) = &mut self.runner {
+            r.stop();
+        }
+        self.draw();
+    }
+
+    fn resume(&mut self) {
+        let input = read_input();
+        let limit = match input.generations.trim().parse::<usize>() {
+            Ok(v) if (1..=MAX_GENERATIONS).contains(&v) => v,
+            _ => {
+                show_error(&bad(
+                    "opt-generations",
+                    format!(
+                        "Generations: must be a whole number from 1 to {MAX_GENERATIONS} (got `{}`)",
+                        input.generations.trim()
+                    ),
+                ));
+                return;
+            }
+        };
+        if let Some(r) = &mut self.runner {
+            clear_errors();
+            match r.resume(Some(limit)) {
+                Ok(()) => self.schedule(),
+                Err(e) => say(&format!("Cannot resume: {e}.")),
+            }
+        }
+        self.draw();
+    }
+
+    fn schedule(&mut self) {
+        if self.frame_pending {
+            return;
+        }
+        SLICE_CB.with(|c| {
+            if let (Some(cb), Some(w)) = (c.borrow().as_ref(), dom::window()) {
+                if w.request_animation_frame(cb.as_ref().unchecked_ref())
+                    .is_ok()
+                {
+                    self.frame_pending = true;
+                }
+            }
+        });
+    }
+
+    fn on_frame(&mut self) {
+        self.frame_pending = false;
+        let (Some(r), Some(p)) = (&mut self.runner, &self.problem) else {
+            return;
+        };
+        r.slice(p, SLICE_BUDGET_MS, &mut dom::now_ms);
+        let running = r.status == RunStatus::Running;
+        if let RunStatus::Failed(e) = &r.status {
+            say(&format!("The run stopped: {e}"));
+        }
+        self.draw();
+        if running {
+            self.schedule();
+        }
+    }
+
+    fn draw(&self) {
+        let runner = self.runner.as_ref();
+        let status = runner.map(|r| r.status.clone());
+        set_disabled("opt-stop", status != Some(RunStatus::Running));
+        set_disabled(
+            "opt-resume",
+            !matches!(status, Some(RunStatus::Stopped | RunStatus::Finished)),
+        );
+        set_disabled("opt-use", runner.and_then(|r| r.best()).is_none());
+        self.draw_progress();
+        if let Err(e) = self.draw_charts() {
+            say(&format!("Drawing failed: {e}"));
+        }
+    }
+
+    fn draw_progress(&self) {
+        let Some(r) = &self.runner else {
+            set_text("opt-status", "No run yet.");
+            return;
+        };
+        let p = r.progress();
+        if let Some(bar) = by_id::<web_sys::Element>("opt-progress") {
+            let _ = bar.set_attribute("max", &p.max_generation.max(1).to_string());
+            let _ = bar.set_attribute("value", &p.generation.to_string());
+        }
+        let state = match &r.status {
+            RunStatus::Running => "running",
+            RunStatus::Stopped => "stopped",
+            RunStatus::Finished => "finished",
+            RunStatus::Failed(_) => "failed",
+        };
+        let mut text = format!(
+            "{} — generation {} of {}, {} evaluations, {} elapsed",
+            state,
+            p.generation,
+            p.max_generation,
+            p.evaluations,
+            fmt_duration(p.elapsed_ms)
+        );
+        if r.status == RunStatus::Running {
+            if let Some(left) = p.remaining_ms {
+                let _ = write!(text, ", about {} left", fmt_duration(left));
+            }
+        }
+        set_text("opt-status", &text);
+        if let Some(b) = r.best() {
+            let n = b.x.len().saturating_sub(1);
+            let mut t = String::from("Best: ");
+            for (i, a) in b.x[..n].iter().enumerate() {
+                let _ = write!(t, "a{} = {:+.2} cm, ", i + 1, 100.0 * a);
+            }
+            let _ = write!(t, "L = {:.2} m; f = {:.4} m/s²", b.x[n], b.objective);
+            if b.violation > 0.0 {
+                let _ = write!(
+                    t,
+                    " — still violates the constraints (violation {:.3})",
+                    b.violation
+                );
+            }
+            set_text("opt-best", &t);
+        } else {
+            set_text("opt-best", "");
+        }
+    }
+
+    fn draw_charts(&self) -> Result<(), String> {
+        let history = self.runner.as_ref().map_or(&[][..], |r| r.history());
+        let max_generation = self
+            .runner
+            .as_ref()
+            .map_or(100, SliceRunner::max_generations);
+        if let Some(c) = sized_canvas("opt-convergence", 0.55, 220) {
+            let backend = CanvasBackend::with_canvas_object(c).ok_or("canvas has no 2D context")?;
+            draw_convergence(
+                &backend.into_drawing_area(),
+                &Convergence {
+                    history,
+                    max_generation,
+                    unit: "m/s²",
+                },
+            )
+            .map_err(|e| e.to_string())?;
+        }
+        if let Some(c) = sized_canvas("opt-best-chart", 0.55, 220) {
+            let mut overlays = ProfileOverlays::default();
+            if let Ok(s) = crate::profile::preset("standard") {
+                overlays.references.push(("standard hump".into(), s));
+            }
+            let best = self
+                .runner
+                .as_ref()
+                .and_then(|r| r.best())
+                .and_then(|b| profile_of(&b.x));
+            let (profile, title) = match best {
+                Some(p) => (p, "Best hump so far"),
+                None => match overlays.references.pop() {
+                    Some((_, s)) => (s, "Standard hump (no run yet)"),
+                    None => return Ok(()),
+                },
+            };
+            let mut ch = chart::profile_chart(&profile, &overlays);
+            ch.title = title.into();
+            let backend = CanvasBackend::with_canvas_object(c).ok_or("canvas has no 2D context")?;
+            chart::draw_xy(&backend.into_drawing_area(), &ch).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,262 @@
+//! Browser tests of the optimize panel's logic (src/web/optimize.rs) that need no mounted page:
+//! weight cases and validation messages, the slice runner, stop and resume.
+//!
+//! `CHROMEDRIVER=/usr/bin/chromedriver cargo test --target wasm32-unknown-unknown --no-default-features --test web_optim`
+#![cfg(target_arch = "wasm32")]
+
+use hump::optim::{Problem, Sphere};
+use hump::web::optimize::{
+    case_weights, fmt_duration, parse_weights, PanelInput, RunStatus, SliceRunner,
+};
+use wasm_bindgen_test::*;
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+#[wasm_bindgen_test]
+fn paper_cases_and_custom_weights() {
+    assert_eq!(case_weights("1", "").unwrap(), [1.0, 1.0, 1.0, 1.0]);
+    assert_eq!(case_weights("2", "").unwrap(), [2.0, 1.0, 2.0, 1.0]);
+    assert_eq!(case_weights("3", "").unwrap(), [3.5, 3.5, 1.0, 1.0]);
+    assert_eq!(
+        case_weights("custom", " 1, 2;0.5 3 ").unwrap(),
+        [1.0, 2.0, 0.5, 3.0]
+    );
+}
+
+#[wasm_bindgen_test]
+fn bad_custom_weights_say_what_is_wrong() {
+    let e = parse_weights("1,2,x").unwrap_err();
+    assert!(e.contains("need 4 numbers"), "{e}");
+    let e = parse_weights("1,2,x,4").unwrap_err();
+    assert!(e.contains("q3 = `x` is not a number"), "{e}");
+    let e = parse_weights("1,-2,1,1").unwrap_err();
+    assert!(e.contains("q2") && e.contains("≥ 0"), "{e}");
+    let e = parse_weights("0,0,0,0").unwrap_err();
+    assert!(e.contains("not all four may be 0"), "{e}");
+    assert!(parse_weights("1,1,1,inf").is_err());
+    assert!(parse_weights("").is_err());
+}
+
+fn input() -> PanelInput {
+    PanelInput::default()
+}
+
+#[wasm_bindgen_test]
+fn the_default_form_is_a_quick_ga_run_of_case_one() {
+    let plan = input().plan(30.0, 0.6 * hump::G).unwrap();
+    assert_eq!(plan.problem.weights, [1.0; 4]);
+    assert_eq!(plan.optimizer.max_generations(), 100);
+    assert_eq!(plan.seed, None);
+    assert!(matches!(
+        plan.optimizer,
+        hump::web::optimize::Optimizer::Ga(ref s) if s.nind == 30 && s.preci == 24
+    ));
+}
+
+#[wasm_bindgen_test]
+fn bad_inputs_name_their_field_and_never_panic() {
+    let cases: Vec<(PanelInput, &str, &str)> = vec![
+        (
+            PanelInput {
+                case: "custom".into(),
+                custom_weights: "1,2,x".into(),
+                ..input()
+            },
+            "opt-weights",
+            "4 numbers",
+        ),
+        (
+            PanelInput {
+                population: "-5".into(),
+                ..input()
+            },
+            "opt-population",
+            "whole number from 2",
+        ),
+        (
+            PanelInput {
+                algorithm: "de".into(),
+                population: "3".into(),
+                ..input()
+            },
+            "opt-population",
+            "from 4",
+        ),
+        (
+            PanelInput {
+                generations: "1e3".into(),
+                ..input()
+            },
+            "opt-generations",
+            "whole number",
+        ),
+        (
+            PanelInput {
+                ggap: "1.5".into(),
+                ..input()
+            },
+            "opt-ggap",
+            "(0, 1]",
+        ),
+        (
+            PanelInput {
+                algorithm: "de".into(),
+                cr: "abc".into(),
+                ..input()
+            },
+            "opt-cr",
+            "not a number",
+        ),
+        (
+            PanelInput {
+                min_length_m: "9".into(),
+                ..input()
+            },
+            "opt-min-length",
+            "≤ 6",
+        ),
+        (
+            PanelInput {
+                min_liftoff_truck_kmh: "-1".into(),
+                ..input()
+            },
+            "opt-liftoff-truck",
+            "> 0",
+        ),
+        (
+            PanelInput {
+                seed: "12a".into(),
+                ..input()
+            },
+            "opt-seed",
+            "not a whole number",
+        ),
+    ];
+    for (form, field, text) in cases {
+        let e = form.plan(30.0, 5.88).unwrap_err();
+        assert_eq!(e.field, field, "{}", e.message);
+        assert!(e.message.contains(text), "{}: {}", field, e.message);
+    }
+    let ok = PanelInput {
+        no_dip: true,
+        envelope: true,
+        min_length_m: "3".into(),
+        min_liftoff_car_kmh: "60".into(),
+        seed: "42".into(),
+        ..input()
+    }
+    .plan(30.0, 5.88)
+    .unwrap();
+    assert_eq!(ok.seed, Some(42));
+    assert!(ok.problem.constraints.no_dip);
+    assert_eq!(ok.problem.constraints.height_envelope_m, Some((0.025, 0.1)));
+    assert_eq!(ok.problem.constraints.min_length_m, Some(3.0));
+    assert_eq!(ok.problem.constraints.min_liftoff_car_kmh, Some(60.0));
+}
+
+/// A sphere over six variables like the hump problem's.
+fn sphere() -> Sphere {
+    Sphere::new(
+        vec![(-0.2, 0.2), (-0.2, 0.2), (-0.2, 0.2), (0.5, 6.0)],
+        vec![0.05, -0.01, 0.0, 4.0],
+    )
+}
+
+fn plan(generations: &str) -> hump::web::optimize::RunPlan {
+    PanelInput {
+        generations: generations.into(),
+        ..input()
+    }
+    .plan(30.0, 5.88)
+    .unwrap()
+}
+
+/// A fake clock that advances `step` ms per reading.
+fn clock(step: f64) -> impl FnMut() -> f64 {
+    let mut t = 0.0;
+    move || {
+        t += step;
+        t
+    }
+}
+
+#[wasm_bindgen_test]
+fn a_slice_runs_generations_until_the_budget_is_spent() {
+    let p = sphere();
+    let mut r = SliceRunner::start(&plan("50"), &p, 7).unwrap();
+    assert_eq!(r.status, RunStatus::Running);
+    // 1 ms per generation, 8 ms budget: 8 generations.
+    assert_eq!(r.slice(&p, 8.0, &mut clock(1.0)), 8);
+    assert_eq!(r.run.generation(), 8);
+    // A generation longer than the budget: still one per slice.
+    assert_eq!(r.slice(&p, 8.0, &mut clock(40.0)), 1);
+    assert_eq!(r.run.generation(), 9);
+    let pr = r.progress();
+    assert_eq!(pr.max_generation, 50);
+    assert_eq!(pr.evaluations, 30 + 9 * 27);
+    assert!(pr.elapsed_ms > 0.0);
+    assert!(pr.remaining_ms.unwrap() > 0.0);
+    // Run to the end: finished, and the best improved on the initial population.
+    while r.slice(&p, 8.0, &mut clock(1.0)) > 0 {}
+    assert_eq!(r.status, RunStatus::Finished);
+    assert_eq!(r.run.generation(), 50);
+    let h = r.history();
+    assert_eq!(h.len(), 51);
+    assert!(h[50].best_objective <= h[0].best_objective);
+    assert!(r.best().unwrap().objective < 0.5);
+    // A finished runner does nothing more.
+    assert_eq!(r.slice(&p, 8.0, &mut clock(1.0)), 0);
+}
+
+#[wasm_bindgen_test]
+fn stop_and_resume_give_the_uninterrupted_run() {
+    let p = sphere();
+    let mut straight = SliceRunner::start(&plan("30"), &p, 11).unwrap();
+    while straight.slice(&p, 8.0, &mut clock(1.0)) > 0 {}
+
+    let mut r = SliceRunner::start(&plan("30"), &p, 11).unwrap();
+    r.slice(&p, 5.0, &mut clock(1.0));
+    r.stop();
+    assert_eq!(r.status, RunStatus::Stopped);
+    let at = r.run.generation();
+    assert_eq!(r.slice(&p, 8.0, &mut clock(1.0)), 0, "stopped: no progress");
+    assert_eq!(r.run.generation(), at);
+    // Through JSON, as a saved run would go.
+    let text = serde_json::to_string(&r.run).unwrap();
+    let mut back = SliceRunner::from_run(serde_json::from_str(&text).unwrap());
+    back.stop();
+    back.resume(None).unwrap();
+    while back.slice(&p, 8.0, &mut clock(1.0)) > 0 {}
+    assert_eq!(back.run, straight.run);
+    // Resuming a finished run needs a higher limit.
+    let e = back.resume(Some(30)).unwrap_err();
+    assert!(e.contains("raise Generations"), "{e}");
+    back.resume(Some(35)).unwrap();
+    while back.slice(&p, 8.0, &mut clock(1.0)) > 0 {}
+    assert_eq!(back.run.generation(), 35);
+}
+
+#[wasm_bindgen_test]
+fn de_runs_in_slices_too() {
+    let p = sphere();
+    let plan = PanelInput {
+        algorithm: "de".into(),
+        population: "12".into(),
+        generations: "20".into(),
+        ..input()
+    }
+    .plan(30.0, 5.88)
+    .unwrap();
+    let mut r = SliceRunner::start(&plan, &p, 3).unwrap();
+    while r.slice(&p, 8.0, &mut clock(2.0)) > 0 {}
+    assert_eq!(r.run.generation(), 20);
+    assert_eq!(r.run.evaluations(), 12 * 21);
+    assert_eq!(p.bounds().len(), r.best().unwrap().x.len());
+}
+
+#[wasm_bindgen_test]
+fn durations_read_well() {
+    assert_eq!(fmt_duration(12_345.0), "12.3 s");
+    assert_eq!(fmt_duration(65_000.0), "1 min 05 s");
+    assert_eq!(fmt_duration(-1.0), "0.0 s");
+}
