@@ -84,6 +84,16 @@ pub fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (10f64.powf(lo), 10f64.powf(hi))
 }
 
+/// A tick label of the log axis: plain numbers from 0.01 to 10⁵, else `1e-3` style.
+pub fn fmt_log_label(v: f64) -> String {
+    if (0.01..1e5).contains(&v) {
+        let t = format!("{v:.2}");
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v:.0e}")
+    }
+}
+
 /// Draws the convergence chart filling `area`.
 pub fn draw_convergence<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -112,7 +122,7 @@ pub fn draw_convergence<DB: DrawingBackend>(
         .caption("Convergence", (FONT, font + 2))
         .margin(8)
         .x_label_area_size(font * 3)
-        .y_label_area_size(font * 4 + 8)
+        .y_label_area_size(font * 5)
         .build_cartesian_2d(0.0..x_max, (y_lo..y_hi).log_scale())
         .map_err(|e| err(&e))?;
     c.configure_mesh()
@@ -122,7 +132,7 @@ pub fn draw_convergence<DB: DrawingBackend>(
         .axis_desc_style((FONT, font))
         .light_line_style(lighten(BEST, 0.92))
         .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .y_label_formatter(&|v| fmt_log_label(*v))
         .draw()
         .map_err(|e| err(&e))?;
     if !mean.is_empty() {
@@ -265,6 +275,15 @@ mod tests {
             max_generation: 2,
             unit: "m/s²",
         });
+    }
+
+    #[test]
+    fn log_labels_read_as_plain_numbers() {
+        assert_eq!(fmt_log_label(10.0), "10");
+        assert_eq!(fmt_log_label(1000.0), "1000");
+        assert_eq!(fmt_log_label(0.1), "0.1");
+        assert_eq!(fmt_log_label(1e-3), "1e-3");
+        assert_eq!(fmt_log_label(1e6), "1e6");
     }
 
     #[test]

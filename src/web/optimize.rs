@@ -36,6 +36,11 @@ use crate::G;
 /// Time budget of one slice of generations, ms (half a 60 Hz frame).
 pub const SLICE_BUDGET_MS: f64 = 8.0;
 
+/// While the user drags or types elsewhere on the page, slices wait this long after the last
+/// input event (ms), so the page's own repaint gets the frame (a generation may take longer
+/// than a frame).
+pub const YIELD_TO_INPUT_MS: f64 = 150.0;
+
 /// Largest population the panel accepts.
 pub const MAX_POPULATION: usize = 1000;
 /// Largest generation limit the panel accepts.
@@ -547,6 +552,12 @@ struct Panel {
 thread_local! {
     static PANEL: RefCell<Option<Panel>> = const { RefCell::new(None) };
     static SLICE_CB: RefCell<Option<Closure<dyn FnMut(f64)>>> = const { RefCell::new(None) };
+    /// `performance.now()` of the last input event or drag on the page.
+    static LAST_INPUT_MS: std::cell::Cell<f64> = const { std::cell::Cell::new(f64::NEG_INFINITY) };
+}
+
+fn note_input() {
+    LAST_INPUT_MS.with(|c| c.set(dom::now_ms()));
 }
 
 fn with_panel<R>(f: impl FnOnce(&mut Panel) -> R) -> Option<R> {
@@ -648,6 +659,16 @@ pub fn mount() {
         ("opt-cr", &d.cr),
     ] {
         dom::set_input(id, value);
+    }
+    if let Some(doc) = dom::document() {
+        dom::listen(&doc, "input", |_| note_input());
+        dom::listen(&doc, "pointermove", |e| {
+            if e.dyn_ref::<web_sys::MouseEvent>()
+                .is_some_and(|m| m.buttons() != 0)
+            {
+                note_input();
+            }
+        });
     }
     dom::listen_id("opt-case", "change", |_| on_form_change());
     dom::listen_id("opt-algorithm", "change", |_| on_form_change());
@@ -811,6 +832,11 @@ impl Panel {
         let (Some(r), Some(p)) = (&mut self.runner, &self.problem) else {
             return;
         };
+        if dom::now_ms() - LAST_INPUT_MS.with(std::cell::Cell::get) < YIELD_TO_INPUT_MS {
+            // The user is dragging or typing: leave this frame to the page's repaint.
+            self.schedule();
+            return;
+        }
         r.slice(p, SLICE_BUDGET_MS, &mut dom::now_ms);
         let running = r.status == RunStatus::Running;
         if let RunStatus::Failed(e) = &r.status {
