@@ -52,7 +52,7 @@ pub fn series(history: &[GenerationReport]) -> SplitSeries {
     let infeasible = positive(
         history
             .iter()
-            .filter(|r| !(r.best_violation <= 0.0))
+            .filter(|r| r.best_violation > 0.0 || r.best_violation.is_nan())
             .map(|r| (r.generation, r.best_objective)),
     );
     let mean = positive(

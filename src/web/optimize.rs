@@ -549,9 +549,12 @@ struct Panel {
     frame_pending: bool,
 }
 
+/// The animation-frame callback that runs a slice.
+type FrameCallback = Closure<dyn FnMut(f64)>;
+
 thread_local! {
     static PANEL: RefCell<Option<Panel>> = const { RefCell::new(None) };
-    static SLICE_CB: RefCell<Option<Closure<dyn FnMut(f64)>>> = const { RefCell::new(None) };
+    static SLICE_CB: RefCell<Option<FrameCallback>> = const { RefCell::new(None) };
     /// `performance.now()` of the last input event or drag on the page.
     static LAST_INPUT_MS: std::cell::Cell<f64> = const { std::cell::Cell::new(f64::NEG_INFINITY) };
 }
