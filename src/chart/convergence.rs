@@ -121,6 +121,7 @@ pub fn draw_convergence<DB: DrawingBackend>(
     let mut c = ChartBuilder::on(area)
         .caption("Convergence", (FONT, font + 2))
         .margin(8)
+        .margin_right(font * 2)
         .x_label_area_size(font * 3)
         .y_label_area_size(font * 5)
         .build_cartesian_2d(0.0..x_max, (y_lo..y_hi).log_scale())

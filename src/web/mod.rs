@@ -7,7 +7,8 @@
 //! repaints every view, so a burst of slider events costs one evaluation per frame.
 //!
 //! Layout: [`state`] (the serde design, URL codec), `dom` (DOM helpers), `app` (the page's
-//! state machine and drawing).
+//! state machine and drawing), [`optimize`] (the optimize panel: weights, GA/DE, slices per
+//! frame, convergence chart).
 
 mod app;
 mod dom;
