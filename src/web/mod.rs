@@ -7,10 +7,12 @@
 //! repaints every view, so a burst of slider events costs one evaluation per frame.
 //!
 //! Layout: [`state`] (the serde design, URL codec), `dom` (DOM helpers), `app` (the page's
-//! state machine and drawing).
+//! state machine and drawing), [`optimize`] (the optimize panel: weights, GA/DE, slices per
+//! frame, convergence chart).
 
 mod app;
 mod dom;
+pub mod optimize;
 pub mod state;
 
 use wasm_bindgen::prelude::*;
@@ -33,6 +35,7 @@ pub fn start() -> Result<(), JsValue> {
         dom::set_text("message", &format!("The page could not start: {text}"));
         return Err(e);
     }
+    optimize::mount();
     expose_bench()?;
     mark_ready()?;
     run_bench_from_query();
