@@ -447,11 +447,24 @@ impl Modal {
         // path samples the grid alone; tire loads (and the accelerations of bodies tied to a
         // wheel) kink or jump there, so the other paths also sample both sides of each edge.
         let exact_edges = want != Want::Seat;
+        let smooth = |p: usize| {
+            matches!(
+                p,
+                probe::SEAT_ACC
+                    | probe::SWS_FRONT
+                    | probe::SWS_REAR
+                    | probe::CHASSIS_Z
+                    | probe::CHASSIS_THETA
+            )
+        };
         let mut prev_t = [f64::NAN; 2];
         for (si, seg) in segs.iter().enumerate() {
             if exact_edges {
-                for l in last.iter_mut() {
-                    *l = (f64::NAN, f64::NAN);
+                // Probes that kink at an edge start afresh; smooth ones carry on.
+                for (pi, l) in last.iter_mut().enumerate() {
+                    if !smooth(probes[pi]) {
+                        *l = (f64::NAN, f64::NAN);
+                    }
                 }
             }
             let set = |t: f64, pre: &mut [f64], pim: &mut [f64]| {
@@ -591,8 +604,9 @@ impl Modal {
             }
             // Without edge samples (seat only) the peak may sit across an edge: evaluate in the
             // segment that holds t.
+            let across = !exact_edges || smooth(p);
             let seg_at = |t: f64| -> &Segment {
-                if exact_edges {
+                if !across {
                     &segs[si]
                 } else {
                     segs.iter().rev().find(|g| g.ta <= t).unwrap_or(&segs[si])
@@ -620,7 +634,7 @@ impl Modal {
                 }
                 (y0, y1, y2)
             };
-            let (lo, hi) = if exact_edges {
+            let (lo, hi) = if !across {
                 ((tc - dt).max(segs[si].ta), (tc + dt).min(segs[si].tb))
             } else {
                 (tc - dt, tc + dt)
