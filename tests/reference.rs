@@ -19,8 +19,10 @@ fn check_vehicle(name: &str, speeds: &[f64]) {
     for p in presets() {
         for &s in speeds {
             let run = ev.crossing(&p.profile, s).unwrap();
-            let t_end = *run.t.last().unwrap();
-            let r = common::reference(ev.model(), &p.profile, s / 3.6, t_end, 1e-10, 2.5e-4);
+            // The peaks come while the wheels cross and just after: integrate to 1.5 s past the
+            // rear wheel's exit (the engines' own runs go on until the response has died down).
+            let t_end = run.t.last().unwrap().min(run.rear_exit_s + 1.5);
+            let r = common::reference(ev.model(), &p.profile, s / 3.6, t_end, 1e-10, 5e-4);
             let general = run.extremes().abs_max[probe::SEAT_ACC];
             let report = ev.report(&p.profile, s).unwrap();
             let seat_only = ev.peak_seat(&p.profile, s).unwrap();

@@ -343,6 +343,10 @@ pub struct Crossing {
     pub gap: Vec<f64>,
     /// Where that smallest gap is: offset ξ from the chassis CG, m (positive forward).
     pub gap_at: Vec<f64>,
+    /// Probe values just before each segment end (wheel entries and exits), where a damped
+    /// tire's load jumps with the road's slope: (t, values by probe). The samples above hold the
+    /// values just after.
+    pub edges: Vec<(f64, Vec<f64>)>,
 }
 
 impl Crossing {
@@ -469,6 +473,7 @@ pub fn simulate_state_space(
         q: Vec::new(),
         gap: Vec::new(),
         gap_at: Vec::new(),
+        edges: Vec::new(),
     };
     let road = |t: f64| -> ([f64; 2], [f64; 2]) {
         let xf = v * t;
@@ -520,6 +525,9 @@ pub fn simulate_state_space(
             *x = &d.phi * &*x + &d.gamma0 * ua + &d.gamma1 * ubv;
             record(tb, x, out);
         }
+        let (u, ud) = road(t1 - 1e-9 * h);
+        out.edges
+            .push((t1, ss.probes.iter().map(|p| p.eval(x, &u, &ud)).collect()));
     };
     let mut t = 0.0;
     for &c in cuts.iter().skip(1) {
@@ -582,6 +590,15 @@ impl Crossing {
                     &mut ex.min[p],
                     smooth(p) || all_free,
                 );
+            }
+        }
+        for (t, values) in &self.edges {
+            for (p, &y) in values.iter().enumerate() {
+                ex.abs_max[p] = ex.abs_max[p].max(y.abs());
+                if y < ex.min[p] {
+                    ex.min[p] = y;
+                    trackers[p].t_min = *t;
+                }
             }
         }
         for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR]

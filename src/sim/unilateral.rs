@@ -500,6 +500,7 @@ pub fn simulate_unilateral_with(
             q: Vec::new(),
             gap: Vec::new(),
             gap_at: Vec::new(),
+            edges: Vec::new(),
         },
         airborne: [Vec::new(), Vec::new()],
         qd: Vec::new(),

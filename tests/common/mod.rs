@@ -94,15 +94,18 @@ pub fn reference(
         min_load: [f64::INFINITY; 2],
     };
     let seat = a.z_dof[model.roles.seat];
-    let record = |t: f64, y: &[f64], out: &mut Reference| {
-        let s = acc(t + 1e-13, y)[seat];
+    // `side` = +1 records the value just after t, −1 just before (a damped tire's load jumps
+    // where the road's slope does).
+    let record_side = |t: f64, y: &[f64], out: &mut Reference, side: f64| {
+        let s = acc(t + side * 1e-13, y)[seat];
         out.t.push(t);
         out.seat_acc.push(s);
-        let ld = loads(t + 1e-13, y);
+        let ld = loads(t + side * 1e-13, y);
         for i in 0..2 {
             out.loads[i].push(ld[i]);
         }
     };
+    let record = |t: f64, y: &[f64], out: &mut Reference| record_side(t, y, out, 1.0);
     record(0.0, &y, &mut out);
     let mut next_out: f64 = out_dt;
     let mut h: f64 = 1e-4;
@@ -137,10 +140,11 @@ pub fn reference(
                 next_out += out_dt;
             }
         }
-        // The input kinks here: record the exact value at the cut too.
+        // The input kinks here: record the exact values on both sides of the cut too.
         if out.t.last().is_some_and(|&l| (l - t).abs() > 1e-12) {
             record(t, &y, &mut out);
         }
+        record_side(t, &y, &mut out, -1.0);
     }
     out.peak_seat_acc = out.seat_acc.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     // Parabolic refinement around the discrete peak.
