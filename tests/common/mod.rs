@@ -124,7 +124,9 @@ pub fn reference(
                     .sum::<f64>()
                     / (2 * n) as f64;
                 let e = sc.sqrt();
-                if e <= 1.0 {
+                // A kink inside a step (a flat-top ramp joining its plateau, with tire damping,
+                // puts a jump in the acceleration) is stepped over at the smallest step.
+                if e <= 1.0 || hh <= 1e-9 {
                     t += hh;
                     y = ynew;
                 }
