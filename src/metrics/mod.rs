@@ -274,9 +274,19 @@ impl Evaluator {
 
     /// Reports at each speed (km/h).
     pub fn sweep(&self, profile: &Profile, speeds_kmh: &[f64]) -> Result<SpeedSweep> {
+        self.sweep_with(profile, speeds_kmh, Want::All)
+    }
+
+    /// Reports with only the figures `want` asks for at each speed (km/h); the others are NaN.
+    pub fn sweep_with(
+        &self,
+        profile: &Profile,
+        speeds_kmh: &[f64],
+        want: Want,
+    ) -> Result<SpeedSweep> {
         let reports = speeds_kmh
             .iter()
-            .map(|&s| self.report(profile, s))
+            .map(|&s| self.report_with(profile, s, want))
             .collect::<Result<Vec<_>>>()?;
         Ok(SpeedSweep {
             speeds_kmh: speeds_kmh.to_vec(),

@@ -487,15 +487,8 @@ fn sweep_with(
     speeds: &[f64],
     want: Want,
 ) -> Result<SpeedSweep, String> {
-    let reports = speeds
-        .iter()
-        .map(|&v| ev.report_with(profile, v, want))
-        .collect::<crate::error::Result<Vec<_>>>()
-        .map_err(|e| e.to_string())?;
-    Ok(SpeedSweep {
-        speeds_kmh: speeds.to_vec(),
-        reports,
-    })
+    ev.sweep_with(profile, speeds, want)
+        .map_err(|e| e.to_string())
 }
 
 fn reaction_text(r: ComfortReaction) -> &'static str {
