@@ -38,10 +38,7 @@ fn main() {
         200,
         || {
             for ev in [&car, &truck] {
-                for &s in &grid {
-                    let r = ev.peak_seat(black_box(&hump), s).expect("eval");
-                    black_box(r);
-                }
+                black_box(ev.peak_seats(black_box(&hump), &grid).expect("eval"));
             }
         },
     );
@@ -50,9 +47,7 @@ fn main() {
         200,
         || {
             for ev in [&car, &truck] {
-                for &s in &grid {
-                    black_box(ev.seat_and_loads(black_box(&hump), s).expect("eval"));
-                }
+                black_box(ev.seats_and_loads(black_box(&hump), &grid).expect("eval"));
             }
         },
     );

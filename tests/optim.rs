@@ -303,8 +303,8 @@ fn objective_is_eq6_by_hand() {
     let mut s = [0.0; 4];
     for v in 1..=20 {
         let v = 5.0 * v as f64;
-        let pc = problem.car().seat_and_loads(&hump, v).unwrap().0;
-        let pt = problem.truck().seat_and_loads(&hump, v).unwrap().0;
+        let pc = problem.car().peak_seat(&hump, v).unwrap();
+        let pt = problem.truck().peak_seat(&hump, v).unwrap();
         if v <= 30.0 {
             s[0] += pc * pc / 6.0;
             s[1] += pt * pt / 6.0;

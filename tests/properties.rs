@@ -1,7 +1,11 @@
 //! Property tests: the assembly gives symmetric M, C, K with M and K positive definite for any
-//! valid vehicle; responses are linear in the hump height; a free vehicle never gains energy.
+//! valid vehicle; responses are linear in the hump height; a free vehicle never gains energy;
+//! the closed form (adaptive sampling, Newton refinement) agrees with the high-accuracy
+//! reference integrator on random humps of the optimizer's search space.
 
-use hump::metrics::Evaluator;
+mod common;
+
+use hump::metrics::{EvalOptions, Evaluator};
 use hump::model::{HalfCar, HalfTruck, Vehicle};
 use hump::profile::Profile;
 use hump::sim::StateSpace;
@@ -105,6 +109,55 @@ proptest! {
         prop_assert_eq!(s1.len(), s2.len());
         for (y1, y2) in s1.iter().zip(s2) {
             prop_assert!((y2 - scale * y1).abs() <= 1e-9 * peak.max(1e-12));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// The optimizer's space (a_n in ±0.2 m, scaled to a 10 cm hump as the model is linear;
+    /// L in 0.5–6 m; any speed; any valid vehicle): every closed-form path (seat only, seat and
+    /// loads, the full report with adaptive sampling and Newton refinement) matches the
+    /// adaptive Dormand–Prince reference of tests/common. Tolerances: 0.2 % of the peak seat
+    /// acceleration (0.01 % is typical) and 0.5 % of the static load plus 0.2 % of the dynamic
+    /// load (steep random humps at speed reach loads far beyond the static one).
+    #[test]
+    fn closed_form_matches_reference_on_random_humps(
+        v in vehicle(),
+        a in prop::collection::vec(-0.2f64..0.2, 1..8),
+        l in 0.5f64..6.0,
+        speed in 5.0f64..120.0,
+    ) {
+        let model = v.build().unwrap();
+        let closed = Evaluator::with_options(model.clone(), EvalOptions::default()).unwrap();
+        let raw = Profile::Fourier { coefficients_m: a.clone(), length_m: l };
+        let peak = raw.stats().height_m.max(1e-3);
+        let hump = Profile::Fourier {
+            coefficients_m: a.iter().map(|x| x * 0.1 / peak).collect(),
+            length_m: l,
+        };
+        prop_assume!(closed.uses_closed_form(&hump));
+        let run = closed.crossing(&hump, speed).unwrap();
+        let t_end = run.t.last().unwrap().min(run.rear_exit_s + 1.5);
+        // The reference's extremes are its samples: space them for 150 a period of the
+        // fastest road harmonic (sampling error (2π/150)²/8 ≈ 2e-4 relative).
+        let f_road = a.len() as f64 * speed / 3.6 / (2.0 * l);
+        let r = common::reference(&model, &hump, speed / 3.6, t_end, 1e-10, (1.0 / (150.0 * f_road)).min(2e-4));
+        let seat = closed.peak_seat(&hump, speed).unwrap();
+        let (seat2, loads) = closed.seat_and_loads(&hump, speed).unwrap();
+        let full = closed.report(&hump, speed).unwrap();
+        let tol = 2e-3 * r.peak_seat_acc + 1e-9;
+        for (path, got) in [("seat-only", seat), ("seat-and-loads", seat2), ("report", full.peak_seat_acc_ms2)] {
+            prop_assert!((got - r.peak_seat_acc).abs() <= tol,
+                "{path}: {got} vs reference {}", r.peak_seat_acc);
+        }
+        for (k, (&w, &want)) in model.static_loads_n.iter().zip(&r.min_load).enumerate() {
+            let tol = 5e-3 * w + 2e-3 * (w - want).abs();
+            for (path, got) in [("seat-and-loads", loads[k]), ("report", full.min_tire_load_n[k])] {
+                prop_assert!((got - want).abs() <= tol,
+                    "{path} tire {k}: {got} vs reference {want}");
+            }
         }
     }
 }

@@ -99,7 +99,9 @@ impl SpeedSweep {
 pub struct EvalOptions {
     /// Options of the general engine.
     pub sim: SimOptions,
-    /// Largest sample step of the closed-form path, s (default 0.01; smaller when the fastest mode or road harmonic needs 8 samples a period).
+    /// Largest base sample step of the closed-form path, s (default 0.01; smaller when the
+    /// fastest mode or road harmonic needs 8 samples a period; the step then grows where fast
+    /// components have died out, see [`crate::sim::closed_form`]).
     pub closed_form_step_s: f64,
     /// Use the closed-form path for harmonic humps (default true).
     pub closed_form: bool,
@@ -109,10 +111,18 @@ impl Default for EvalOptions {
     fn default() -> Self {
         EvalOptions {
             sim: SimOptions::default(),
-            closed_form_step_s: 0.004,
+            closed_form_step_s: 0.01,
             closed_form: true,
         }
     }
+}
+
+/// The evaluation path of one profile.
+enum Path<'a> {
+    /// Closed form in the modes, with the profile's harmonics.
+    Closed(&'a Modal, crate::profile::Harmonics),
+    /// The general engine.
+    General,
 }
 
 /// One vehicle prepared for evaluation.
@@ -183,21 +193,83 @@ impl Evaluator {
         simulate_state_space(&self.ss, profile, kmh_to_ms(speed_kmh), &self.opts.sim)
     }
 
-    fn extremes(&self, profile: &Profile, speed_kmh: f64, want: Want) -> Result<Extremes> {
-        check_speed(speed_kmh)?;
+    /// How `profile` is evaluated: validated (and its harmonics taken) once for any number of
+    /// speeds.
+    fn path(&self, profile: &Profile) -> Result<Path<'_>> {
         match (&self.modal, profile.harmonics()) {
             (Some(m), Some(h)) => {
                 profile.validate()?;
-                m.extremes(
-                    &h,
-                    profile,
-                    kmh_to_ms(speed_kmh),
-                    self.opts.closed_form_step_s,
-                    want,
-                )
+                Ok(Path::Closed(m, h))
             }
-            _ => Ok(self.crossing(profile, speed_kmh)?.extremes()),
+            _ => Ok(Path::General),
         }
+    }
+
+    fn extremes_on(
+        &self,
+        path: &Path<'_>,
+        profile: &Profile,
+        speed_kmh: f64,
+        want: Want,
+    ) -> Result<Extremes> {
+        check_speed(speed_kmh)?;
+        match path {
+            Path::Closed(m, h) => m.extremes(
+                h,
+                profile,
+                kmh_to_ms(speed_kmh),
+                self.opts.closed_form_step_s,
+                want,
+            ),
+            Path::General => Ok(self.crossing(profile, speed_kmh)?.extremes()),
+        }
+    }
+
+    fn extremes(&self, profile: &Profile, speed_kmh: f64, want: Want) -> Result<Extremes> {
+        self.extremes_on(&self.path(profile)?, profile, speed_kmh, want)
+    }
+
+    /// Extremes at each speed, the profile prepared once.
+    fn extremes_many(
+        &self,
+        profile: &Profile,
+        speeds_kmh: &[f64],
+        want: Want,
+    ) -> Result<Vec<Extremes>> {
+        let path = self.path(profile)?;
+        speeds_kmh
+            .iter()
+            .map(|&s| self.extremes_on(&path, profile, s, want))
+            .collect()
+    }
+
+    /// Peak seat acceleration (m/s²) at each speed (km/h): [`Evaluator::peak_seat`] over a
+    /// grid, with the profile checked once.
+    pub fn peak_seats(&self, profile: &Profile, speeds_kmh: &[f64]) -> Result<Vec<f64>> {
+        Ok(self
+            .extremes_many(profile, speeds_kmh, Want::Seat)?
+            .iter()
+            .map(|ex| ex.abs_max[probe::SEAT_ACC])
+            .collect())
+    }
+
+    /// Peak seat acceleration (m/s²) and smallest front and rear tire loads (N) at each speed
+    /// (km/h): [`Evaluator::seat_and_loads`] over a grid.
+    pub fn seats_and_loads(
+        &self,
+        profile: &Profile,
+        speeds_kmh: &[f64],
+    ) -> Result<Vec<(f64, [f64; 2])>> {
+        Ok(self
+            .extremes_many(profile, speeds_kmh, Want::SeatAndLoads)?
+            .iter()
+            .map(|ex| {
+                (
+                    ex.abs_max[probe::SEAT_ACC],
+                    [ex.min[probe::LOAD_FRONT], ex.min[probe::LOAD_REAR]],
+                )
+            })
+            .collect())
     }
 
     /// Every figure at one speed.
@@ -284,10 +356,12 @@ impl Evaluator {
         speeds_kmh: &[f64],
         want: Want,
     ) -> Result<SpeedSweep> {
-        let reports = speeds_kmh
+        let reports = self
+            .extremes_many(profile, speeds_kmh, want)?
             .iter()
-            .map(|&s| self.report_with(profile, s, want))
-            .collect::<Result<Vec<_>>>()?;
+            .zip(speeds_kmh)
+            .map(|(ex, &s)| self.to_report(ex, s))
+            .collect();
         Ok(SpeedSweep {
             speeds_kmh: speeds_kmh.to_vec(),
             reports,

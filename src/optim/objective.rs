@@ -73,6 +73,30 @@ impl ComfortMetric {
             }
         }
     }
+
+    /// [`ComfortMetric::evaluate`] at each speed of a grid (the profile is checked once).
+    pub fn evaluate_many(
+        &self,
+        evaluator: &Evaluator,
+        profile: &Profile,
+        speeds_kmh: &[f64],
+        need_loads: bool,
+    ) -> Result<Vec<(f64, [f64; 2])>> {
+        match self {
+            ComfortMetric::PeakSeatAcceleration if need_loads => {
+                evaluator.seats_and_loads(profile, speeds_kmh)
+            }
+            ComfortMetric::PeakSeatAcceleration => Ok(evaluator
+                .peak_seats(profile, speeds_kmh)?
+                .into_iter()
+                .map(|p| (p, [f64::NAN; 2]))
+                .collect()),
+            _ => speeds_kmh
+                .iter()
+                .map(|&v| self.evaluate(evaluator, profile, v, need_loads))
+                .collect(),
+        }
+    }
 }
 
 /// Optional constraints (all off by default).
@@ -375,13 +399,19 @@ impl HumpProblem {
         };
         let mut sums = [0.0; 4];
         let mut counts = [0usize; 2];
-        for &v in &s.speeds_kmh {
-            let (pc, lc) =
-                s.comfort
-                    .evaluate(&self.car, profile, v, c.min_liftoff_car_kmh.is_some())?;
-            let (pt, lt) =
-                s.comfort
-                    .evaluate(&self.truck, profile, v, c.min_liftoff_truck_kmh.is_some())?;
+        let on_car = s.comfort.evaluate_many(
+            &self.car,
+            profile,
+            &s.speeds_kmh,
+            c.min_liftoff_car_kmh.is_some(),
+        )?;
+        let on_truck = s.comfort.evaluate_many(
+            &self.truck,
+            profile,
+            &s.speeds_kmh,
+            c.min_liftoff_truck_kmh.is_some(),
+        )?;
+        for ((&v, &(pc, lc)), &(pt, lt)) in s.speeds_kmh.iter().zip(&on_car).zip(&on_truck) {
             let above = v > s.design_speed_kmh;
             let d = if above {
                 s.desired_above_ms2

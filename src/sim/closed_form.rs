@@ -3,10 +3,17 @@
 //! Between the instants where a wheel enters or leaves the hump, the road input is a constant
 //! plus sinusoids, so the state is exactly a particular (harmonic) part plus a free part in the
 //! vehicle's modes: x(t) = Re Σ_r X_r e^{iω_r t} + V e^{Λ(t − t_a)} η_h(t_a). The probes are
-//! sampled on a uniform grid by rotating phasors (a complex multiply per mode and harmonic per
-//! sample) and each extreme is refined by a parabola through the three samples around it. After
-//! the rear wheel leaves, sampling stops as soon as a bound on the free response proves that
-//! no later sample can exceed the extremes found.
+//! sampled by rotating phasors (a complex multiply per mode and harmonic per sample). The step
+//! adapts: 8 samples a period of the fastest component that still matters for the probe — fast
+//! free modes decay after an edge, and a harmonic or mode whose amplitude is below 1e-4 of the
+//! probe's largest excursion so far does not hold the step down — doubling up to 64 times the
+//! base step. Every sampled local extreme within 15 % of the largest is refined by Newton's
+//! method on the exact closed form; next to a wheel entry or exit, where tire loads kink, the
+//! stretch between the edge and its neighbouring sample is searched for a root of the
+//! derivative. After the rear wheel leaves, sampling stops as soon as a bound on the free
+//! response proves that no later time can exceed the extremes found. Accuracy is checked
+//! against an adaptive Dormand–Prince reference on the presets (tests/reference.rs) and on
+//! random humps and vehicles (tests/properties.rs).
 //!
 //! Lifecycle: [`Modal::new`] once per vehicle (an eigen-decomposition), then [`Modal::extremes`]
 //! per speed.
@@ -269,10 +276,12 @@ impl Modal {
         &self.ss
     }
 
-    /// Extremes of a crossing at speed `v` (m/s) of a hump given as harmonics. Samples are
-    /// taken every `dt` seconds at most (less when the vehicle's or the road's highest frequency
-    /// needs it: at least 8 samples per period); every local extreme within 15 % of the largest
-    /// sampled one is then refined by Newton's method on the exact closed form.
+    /// Extremes of a crossing at speed `v` (m/s) of a hump given as harmonics. The base step
+    /// is `dt` seconds at most (less when the vehicle's or the road's highest frequency needs
+    /// it: at least 8 samples per period) and grows as fast components die out (see the
+    /// module text; the underbody gap of [`Want::All`] keeps the base step and refines its
+    /// sampled minima by a parabola); every local extreme within 15 % of the largest sampled
+    /// one is then refined by Newton's method on the exact closed form.
     pub fn extremes(
         &self,
         h: &Harmonics,
@@ -289,14 +298,59 @@ impl Modal {
             ));
         }
         crate::error::positive("dt", dt)?;
+        // Buffers are reused from call to call (a sweep makes many calls).
+        WORK.with(|cell| {
+            let mut work = cell.take();
+            let r = self.extremes_in(&mut work, h, profile, v, dt, want);
+            cell.set(work);
+            r
+        })
+    }
+
+    fn extremes_in(
+        &self,
+        work: &mut Work,
+        h: &Harmonics,
+        profile: &Profile,
+        v: f64,
+        dt: f64,
+        want: Want,
+    ) -> Result<Extremes> {
+        let Work {
+            om,
+            amp,
+            inv,
+            lag,
+            e,
+            beta,
+            wup,
+            offsets,
+            segs: seg_store,
+            eta,
+            ph,
+            mul_re,
+            mul_im,
+            speed_of,
+            pre,
+            pim,
+            zh,
+            scale,
+            last,
+            cands,
+            y,
+            multiples: mult_store,
+            slope,
+            d_start,
+            d_pre,
+        } = work;
         let ns = self.lambda.len();
         let nu = self.upper.len();
         let t_hump = h.length_m / v;
         let tau = self.wheelbase / v;
         let rear_exit = tau + t_hump;
         // Harmonics r: ω_r and complex amplitude a_r (input = Re(a_r e^{iω_r s}), s from entry).
-        let mut om = Vec::with_capacity(h.terms.len() + 1);
-        let mut amp = Vec::with_capacity(h.terms.len() + 1);
+        om.clear();
+        amp.clear();
         if h.constant_m != 0.0 {
             om.push(0.0);
             amp.push(C64::new(h.constant_m, 0.0));
@@ -325,16 +379,27 @@ impl Modal {
         // Modal particular amplitudes E[j][r][k] for tire j's complex input (delay folded in),
         // and probe coefficients β[j][pi][r].
         let c0 = C64::new(0.0, 0.0);
-        let mut e = vec![c0; 2 * nr * ns];
-        let mut beta = vec![c0; 2 * np * nr];
+        let multiples = integer_multiples(om, mult_store).then_some(&mult_store[..]);
+        // 1 / (iω_r − λ_k), shared by both tires.
+        let inv = reuse(inv, nr * ns, c0);
+        for r in 0..nr {
+            let io = C64::new(0.0, om[r]);
+            for k in 0..ns {
+                inv[r * ns + k] = (io - self.lambda[k]).inv();
+            }
+        }
+        // The rear input is the front one delayed by τ: e^{−iω_r τ}.
+        let lag = reuse(lag, nr, c0);
+        harmonic_phasors(om, multiples, -tau, lag);
+        let e = reuse(e, 2 * nr * ns, c0);
+        let beta = reuse(beta, 2 * np * nr, c0);
         for j in 0..2 {
-            let delay = if j == 0 { 0.0 } else { tau };
             for r in 0..nr {
                 let io = C64::new(0.0, om[r]);
-                let ur = amp[r] * C64::from_polar(1.0, -om[r] * delay);
+                let ur = if j == 0 { amp[r] } else { amp[r] * lag[r] };
                 let er = &mut e[(j * nr + r) * ns..(j * nr + r + 1) * ns];
                 for k in 0..ns {
-                    er[k] = self.bt[k][j] * ur / (io - self.lambda[k]);
+                    er[k] = self.bt[k][j] * ur * inv[r * ns + k];
                 }
                 for (pi, &p) in probes.iter().enumerate() {
                     let mut b = (self.pu[p][j] + io * self.pud[p][j]) * ur;
@@ -349,16 +414,21 @@ impl Modal {
         // (continuity of the state) and its harmonic coefficients.
         let mut cuts = [0.0, t_hump, tau, rear_exit, f64::INFINITY];
         cuts.sort_by(f64::total_cmp);
-        let wup: Vec<C64> = probes
-            .iter()
-            .flat_map(|&p| self.upper.iter().map(move |&(k, wt)| self.w[p][k] * wt))
-            .collect();
-        let offsets: Vec<f64> = probes.iter().map(|&p| self.offset[p]).collect();
-        let mut segs: Vec<Segment> = Vec::with_capacity(5);
-        let mut eta = vec![c0; nu];
+        wup.clear();
+        wup.extend(
+            probes
+                .iter()
+                .flat_map(|&p| self.upper.iter().map(move |&(k, wt)| self.w[p][k] * wt)),
+        );
+        let wup = &wup[..];
+        offsets.clear();
+        offsets.extend(probes.iter().map(|&p| self.offset[p]));
+        let offsets = &offsets[..];
+        let mut nseg = 0;
+        let eta = reuse(eta, nu, c0);
         let mut t0 = 0.0;
         let mut active_prev = [false, false];
-        let mut ph = vec![c0; nr];
+        let ph = reuse(ph, nr, c0);
         for w in cuts.windows(2) {
             let (ta, tb) = (w[0], w[1]);
             if tb <= ta {
@@ -370,9 +440,7 @@ impl Modal {
                 ta + 1.0
             };
             let active = [mid < t_hump, mid >= tau && mid < rear_exit];
-            for r in 0..nr {
-                ph[r] = C64::from_polar(1.0, om[r] * ta);
-            }
+            harmonic_phasors(om, multiples, ta, ph);
             for (u, &(k, _)) in self.upper.iter().enumerate() {
                 let kb = self.partner[k];
                 let mut jump = c0;
@@ -388,11 +456,26 @@ impl Modal {
                         jump += sign * 0.5 * (ek + ekb.conj());
                     }
                 }
-                eta[u] = eta[u] * (self.lambda[k] * (ta - t0)).exp() + jump;
+                if ta > t0 {
+                    eta[u] *= (self.lambda[k] * (ta - t0)).exp();
+                }
+                eta[u] += jump;
             }
             t0 = ta;
             active_prev = active;
-            let mut coef = vec![c0; np * nr];
+            if seg_store.len() == nseg {
+                seg_store.push(Segment::default());
+            }
+            let seg = &mut seg_store[nseg];
+            nseg += 1;
+            seg.ta = ta;
+            seg.tb = tb;
+            seg.forced = active[0] || active[1];
+            seg.eta.clear();
+            seg.eta.extend_from_slice(eta);
+            seg.phasors_at_ta.clear();
+            seg.phasors_at_ta.extend_from_slice(ph);
+            let coef = reuse(&mut seg.coef, np * nr, c0);
             for (j, act) in active.iter().enumerate() {
                 if *act {
                     for i in 0..np * nr {
@@ -400,14 +483,8 @@ impl Modal {
                     }
                 }
             }
-            segs.push(Segment {
-                ta,
-                tb,
-                forced: active[0] || active[1],
-                eta: eta.clone(),
-                coef,
-            });
         }
+        let segs = &seg_store[..nseg];
         let ub = if want == Want::All {
             Some(Underbody::new(&self.ss, profile))
         } else {
@@ -418,35 +495,13 @@ impl Modal {
         // Phasors: per probe, the modes (weight and free state folded in) then the harmonics
         // (coefficient folded in); y = offset + Σ Re(phasor), and every phasor turns by its
         // multiplier each step. Real and imaginary parts apart, so the loops vectorise.
-        let nph = nu + nr;
-        let mut mul_re = vec![0.0; nph];
-        let mut mul_im = vec![0.0; nph];
-        for (u, &(k, _)) in self.upper.iter().enumerate() {
-            let m = (self.lambda[k] * dt).exp();
-            mul_re[u] = m.re;
-            mul_im[u] = m.im;
-        }
-        for r in 0..nr {
-            let m = C64::from_polar(1.0, om[r] * dt);
-            mul_re[nu + r] = m.re;
-            mul_im[nu + r] = m.im;
-        }
-        let mut pre = vec![0.0; np * nph];
-        let mut pim = vec![0.0; np * nph];
-        let mut ex = Extremes::new();
-        // Per probe: the last two samples, and candidates (segment, t, value) for refinement.
-        let mut last = vec![(f64::NAN, f64::NAN); np];
-        let mut cands: Vec<(usize, usize, f64, bool, f64)> = Vec::new(); // (probe, segment, t, is_min, sampled value)
-        let mut y = vec![0.0; np];
-        let load_pos: [Option<usize>; 2] = [
-            probes.iter().position(|&q| q == probe::LOAD_FRONT),
-            probes.iter().position(|&q| q == probe::LOAD_REAR),
-        ];
-        let mut j = 0usize;
-        // The seat acceleration is smooth across wheel entries and exits, so the seat-only
-        // path samples the grid alone; tire loads (and the accelerations of bodies tied to a
-        // wheel) kink or jump there, so the other paths also sample both sides of each edge.
-        let exact_edges = want != Want::Seat;
+        //
+        // The step adapts: it starts at `dt` in every segment (8 samples a period of the
+        // fastest mode or harmonic) and doubles, up to 2^MAX_LEVEL·dt, as the components that
+        // need the short step become negligible (free modes decay; a harmonic with a tiny
+        // coefficient never counts): it is the shortest that gives 8 samples a period of every
+        // component whose amplitude exceeds NEGLIGIBLE times the largest |y − offset| sampled
+        // so far for that probe. The underbody gap (sampled, never refined) keeps `dt`.
         let smooth = |p: usize| {
             matches!(
                 p,
@@ -457,7 +512,92 @@ impl Modal {
                     | probe::CHASSIS_THETA
             )
         };
+        let nph = nu + nr;
+        let max_level = if want == Want::All { 0 } else { MAX_LEVEL };
+        // Multipliers per level, repeated for every probe so one flat loop turns all phasors.
+        let stride = np * nph;
+        let mul_re = reuse(mul_re, (max_level + 1) * stride, 0.0);
+        let mul_im = reuse(mul_im, (max_level + 1) * stride, 0.0);
+        for (u, &(k, _)) in self.upper.iter().enumerate() {
+            let m = (self.lambda[k] * dt).exp();
+            mul_re[u] = m.re;
+            mul_im[u] = m.im;
+        }
+        for r in 0..nr {
+            let m = C64::from_polar(1.0, om[r] * dt);
+            mul_re[nu + r] = m.re;
+            mul_im[nu + r] = m.im;
+        }
+        for l in 0..=max_level {
+            if l > 0 {
+                for i in 0..nph {
+                    let m = C64::new(mul_re[(l - 1) * stride + i], mul_im[(l - 1) * stride + i]);
+                    let m2 = m * m;
+                    mul_re[l * stride + i] = m2.re;
+                    mul_im[l * stride + i] = m2.im;
+                }
+            }
+            for pi in 1..np {
+                mul_re.copy_within(l * stride..l * stride + nph, l * stride + pi * nph);
+                mul_im.copy_within(l * stride..l * stride + nph, l * stride + pi * nph);
+            }
+        }
+        // Angular frequency each phasor needs resolved: |λ| for a mode, ω for a harmonic.
+        speed_of.clear();
+        speed_of.extend(
+            self.upper
+                .iter()
+                .map(|&(k, _)| self.lambda[k].norm())
+                .chain(om.iter().copied()),
+        );
+        let speed_of = &speed_of[..];
+        let pre = reuse(pre, np * nph, 0.0);
+        let pim = reuse(pim, np * nph, 0.0);
+        // d/dt of each phasor is the phasor times λ (mode) or iω (harmonic): y' from the
+        // phasors of a sample.
+        slope.clear();
+        slope.extend(
+            self.upper
+                .iter()
+                .map(|&(k, _)| self.lambda[k])
+                .chain(om.iter().map(|&w| C64::new(0.0, w))),
+        );
+        let slope = &slope[..];
+        let slope_of = |pre: &[f64], pim: &[f64], pi: usize| -> f64 {
+            let (re, im) = (
+                &pre[pi * nph..(pi + 1) * nph],
+                &pim[pi * nph..(pi + 1) * nph],
+            );
+            re.iter()
+                .zip(im)
+                .zip(slope)
+                .map(|((a, b), s)| a * s.re - b * s.im)
+                .sum()
+        };
+        let d_start = reuse(d_start, np, 0.0);
+        let d_pre = reuse(d_pre, np, 0.0);
+        let zh = reuse(zh, nr, c0);
+        let mut ex = Extremes::new();
+        // Largest |y − offset| per probe so far: the scale against which components are
+        // negligible.
+        let scale = reuse(scale, np, 0.0);
+        // Per probe: the last two samples, and candidates for refinement.
+        let last = reuse(last, np, (f64::NAN, f64::NAN));
+        cands.clear();
+        let y = reuse(y, np, 0.0);
+        let load_pos: [Option<usize>; 2] = [
+            probes.iter().position(|&q| q == probe::LOAD_FRONT),
+            probes.iter().position(|&q| q == probe::LOAD_REAR),
+        ];
+        // The seat acceleration is smooth across wheel entries and exits, so the seat-only
+        // path does not sample the left limit at a segment's end; tire loads (and the
+        // accelerations of bodies tied to a wheel) kink or jump there, so the other paths
+        // sample both sides of each edge.
+        let exact_edges = want != Want::Seat;
         let mut prev_t = [f64::NAN; 2];
+        // The last two gap samples (t, gap) and the ξ of the later one.
+        let mut gap_last = [(f64::NAN, f64::NAN); 2];
+        let mut gap_xi = f64::NAN;
         for (si, seg) in segs.iter().enumerate() {
             if exact_edges {
                 // Probes that kink at an edge start afresh; smooth ones carry on.
@@ -467,20 +607,29 @@ impl Modal {
                     }
                 }
             }
-            let set = |t: f64, pre: &mut [f64], pim: &mut [f64]| {
+            let set = |t: f64, pre: &mut [f64], pim: &mut [f64], zh: &mut [C64]| {
+                let at_start = t == seg.ta;
                 for (u, &(k, _)) in self.upper.iter().enumerate() {
-                    let z = seg.eta[u] * (self.lambda[k] * (t - seg.ta)).exp();
+                    let z = if at_start {
+                        seg.eta[u]
+                    } else {
+                        seg.eta[u] * (self.lambda[k] * (t - seg.ta)).exp()
+                    };
                     for pi in 0..np {
                         let c = wup[pi * nu + u] * z;
                         pre[pi * nph + u] = c.re;
                         pim[pi * nph + u] = c.im;
                     }
                 }
+                if at_start {
+                    zh.copy_from_slice(&seg.phasors_at_ta);
+                } else {
+                    harmonic_phasors(om, multiples, t, zh);
+                }
                 for r in 0..nr {
-                    let z = C64::from_polar(1.0, om[r] * t);
                     for pi in 0..np {
                         let c = if seg.forced {
-                            seg.coef[pi * nr + r] * z
+                            seg.coef[pi * nr + r] * zh[r]
                         } else {
                             c0
                         };
@@ -489,41 +638,125 @@ impl Modal {
                     }
                 }
             };
-            while (j as f64) * dt <= seg.ta {
-                j += 1;
-            }
-            let mut tj = if exact_edges { seg.ta } else { j as f64 * dt };
+            // The step level whose 2^level·dt resolves every component that matters now.
+            let level_now = |pre: &[f64], pim: &[f64], scale: &[f64]| -> usize {
+                let mut w = 0.0f64;
+                for pi in 0..np {
+                    let cut2 = (NEGLIGIBLE * scale[pi]).powi(2);
+                    for i in 0..nph {
+                        let (a, b) = (pre[pi * nph + i], pim[pi * nph + i]);
+                        if speed_of[i] > w && a * a + b * b > cut2 {
+                            w = speed_of[i];
+                        }
+                    }
+                }
+                let mut level = 0;
+                // 8 samples a period: step ≤ 2π / (8 w).
+                while level < max_level
+                    && dt * f64::from(2u32 << level) * w <= std::f64::consts::FRAC_PI_4
+                {
+                    level += 1;
+                }
+                level
+            };
+            let mut tj = seg.ta;
             if tj >= seg.tb {
                 continue;
             }
-            set(tj, &mut pre, &mut pim);
+            set(tj, pre, pim, zh);
+            let mut level = 0usize;
+            let mut h = dt;
             let mut count = 0usize;
-            let mut first = exact_edges;
             loop {
                 for pi in 0..np {
                     let sum = offsets[pi] + pre[pi * nph..(pi + 1) * nph].iter().sum::<f64>();
                     y[pi] = sum;
                     let p = probes[pi];
                     let (y2, y1) = last[pi];
+                    let dev = (sum - offsets[pi]).abs();
+                    if dev > scale[pi] {
+                        scale[pi] = dev;
+                    }
                     if sum.abs() > ex.abs_max[p] {
                         ex.abs_max[p] = sum.abs();
                     }
                     if sum < ex.min[p] {
                         ex.min[p] = sum;
                     }
-                    // A local extreme at the previous sample becomes a candidate.
+                    // A local extreme at the previous sample becomes a candidate, with the
+                    // longest of the steps on its two sides and the current step as its
+                    // neighbourhood (an edge sample may sit a hair from its neighbour).
+                    // The right limit at an edge repeats the left one's time: for a smooth
+                    // probe it is the same value, and it must not frame an extreme.
+                    let repeat = tj == prev_t[1];
+                    if repeat && smooth(p) {
+                        continue;
+                    }
+                    let around = (tj - prev_t[1]).max(prev_t[1] - prev_t[0]).max(h);
                     if y1.abs() >= y2.abs()
                         && y1.abs() >= sum.abs()
                         && y1.abs() >= 0.85 * ex.abs_max[p]
                     {
-                        cands.push((pi, si, prev_t[1], false, y1));
+                        cands.push(Cand {
+                            pi,
+                            si,
+                            t: prev_t[1],
+                            h: around,
+                            is_min: false,
+                            y: y1,
+                            edge: false,
+                        });
                     }
                     if is_load(p)
                         && y1 <= y2
                         && y1 <= sum
                         && y1 <= ex.min[p] + 0.15 * (offsets[pi] - ex.min[p]).abs() + 1e-9
                     {
-                        cands.push((pi, si, prev_t[1], true, y1));
+                        cands.push(Cand {
+                            pi,
+                            si,
+                            t: prev_t[1],
+                            h: around,
+                            is_min: true,
+                            y: y1,
+                            edge: false,
+                        });
+                    }
+                    // Next to an edge a kinked probe may have its extreme between the edge
+                    // sample and its neighbour, where no three samples frame it: when y'
+                    // (from the phasors, no exponentials) changes sign across that pair, the
+                    // pair becomes a bracket, searched for the root of y'.
+                    if exact_edges && !smooth(p) {
+                        let pair = count == 1 || (count >= 1 && tj >= seg.tb);
+                        if count == 0 || pair {
+                            let d = slope_of(pre, pim, pi);
+                            if pair {
+                                let (lo, d_lo) = if count == 1 {
+                                    (seg.ta, d_start[pi])
+                                } else {
+                                    (prev_t[1], d_pre[pi])
+                                };
+                                if d_lo * d < 0.0 {
+                                    let ext = if y1.abs() > sum.abs() { y1 } else { sum };
+                                    cands.push(Cand {
+                                        pi,
+                                        si,
+                                        t: lo,
+                                        h: tj - lo,
+                                        is_min: is_load(p) && d_lo < 0.0,
+                                        y: if is_load(p) && d_lo < 0.0 {
+                                            y1.min(sum)
+                                        } else {
+                                            ext
+                                        },
+                                        edge: true,
+                                    });
+                                }
+                            }
+                            if count == 0 {
+                                d_start[pi] = d;
+                            }
+                        }
                     }
                     last[pi] = (y1, sum);
                 }
@@ -531,6 +764,20 @@ impl Modal {
                     let (g, xi) = ub.min_gap(y[zi], y[ti], v * tj);
                     if g < ex.min_gap.0 {
                         ex.min_gap = (g, tj, xi);
+                    }
+                    // The gap is smooth between samples: refine a sampled local minimum by
+                    // the parabola through it and its neighbours.
+                    if gap_last[1].0.is_nan() || tj > gap_last[1].0 {
+                        let [(t0, g0), (t1, g1)] = gap_last;
+                        if g1 <= g0 && g1 <= g && g1 <= ex.min_gap.0 + 1e-6 {
+                            if let Some((tv, gv)) = vertex(t0, g0, t1, g1, tj, g) {
+                                if gv < ex.min_gap.0 {
+                                    ex.min_gap = (gv, tv, gap_xi);
+                                }
+                            }
+                        }
+                        gap_last = [gap_last[1], (tj, g)];
+                        gap_xi = xi;
                     }
                 }
                 for w in 0..2 {
@@ -541,36 +788,47 @@ impl Modal {
                     }
                 }
                 ex.samples += 1;
-                prev_t = [prev_t[1], tj];
+                if tj != prev_t[1] {
+                    prev_t = [prev_t[1], tj];
+                }
                 if tj >= seg.tb {
                     break;
                 }
-                // Next sample: the grid, then the segment's end (its left limit) exactly.
-                if first {
-                    first = false;
-                    tj = j as f64 * dt;
-                    set(tj, &mut pre, &mut pim);
-                } else {
-                    for pi in 0..np {
-                        let (re, im) = (
-                            &mut pre[pi * nph..(pi + 1) * nph],
-                            &mut pim[pi * nph..(pi + 1) * nph],
-                        );
-                        for i in 0..nph {
-                            let (a, b) = (re[i], im[i]);
-                            re[i] = a * mul_re[i] - b * mul_im[i];
-                            im[i] = a * mul_im[i] + b * mul_re[i];
-                        }
+                if count % 8 == 0 && level < max_level {
+                    let l = level_now(pre, pim, scale);
+                    if l > level {
+                        level = l;
+                        h = dt * f64::from(1u32 << level);
                     }
-                    j += 1;
-                    tj = j as f64 * dt;
                 }
-                if tj >= seg.tb {
+                // Next sample: a step on, or the segment's end (its left limit) exactly.
+                // (A step landing within rounding of the end counts as reaching it, so that
+                // no two samples are a hair apart.)
+                let next = tj + h;
+                if next >= seg.tb - 1e-9 * h {
                     if !exact_edges {
                         break;
                     }
+                    for pi in 0..np {
+                        if !smooth(probes[pi]) {
+                            d_pre[pi] = slope_of(pre, pim, pi);
+                        }
+                    }
                     tj = seg.tb;
-                    set(tj, &mut pre, &mut pim);
+                    set(tj, pre, pim, zh);
+                } else {
+                    let at = level * stride;
+                    for (((a, b), &c), &d) in pre
+                        .iter_mut()
+                        .zip(pim.iter_mut())
+                        .zip(&mul_re[at..at + stride])
+                        .zip(&mul_im[at..at + stride])
+                    {
+                        let (x, y) = (*a, *b);
+                        *a = x * c - y * d;
+                        *b = x * d + y * c;
+                    }
+                    tj = next;
                 }
                 count += 1;
                 // After the rear exit: stop once a bound on the free response proves that no
@@ -579,20 +837,56 @@ impl Modal {
                     let done = (0..np).all(|pi| {
                         let p = probes[pi];
                         let bound: f64 = (0..nu)
-                            .map(|u| pre[pi * nph + u].hypot(pim[pi * nph + u]))
+                            .map(|u| (pre[pi * nph + u].powi(2) + pim[pi * nph + u].powi(2)).sqrt())
                             .sum();
                         let off = offsets[pi];
                         let tiny = bound < 1e-12 * (1.0 + ex.abs_max[p]);
                         tiny || (off.abs() + bound <= ex.abs_max[p] && off - bound >= ex.min[p])
                     });
                     if done || tj > rear_exit + 120.0 {
+                        // The last sample may be the top of an extreme that no later sample
+                        // will frame: refine it too (the bound covers only later times).
+                        for pi in 0..np {
+                            let yl = last[pi].1;
+                            cands.push(Cand {
+                                pi,
+                                si,
+                                t: prev_t[1],
+                                h,
+                                is_min: false,
+                                y: yl,
+                                edge: false,
+                            });
+                            if is_load(probes[pi]) {
+                                cands.push(Cand {
+                                    pi,
+                                    si,
+                                    t: prev_t[1],
+                                    h,
+                                    is_min: true,
+                                    y: yl,
+                                    edge: false,
+                                });
+                            }
+                        }
                         break;
                     }
                 }
             }
         }
         // Refine the candidates on the exact closed form.
-        for &(pi, si, tc, is_min, ys) in &cands {
+        // Earliest time a refined tire-load minimum is at or below zero, per tire.
+        let mut refined_liftoff = [f64::INFINITY; 2];
+        for &Cand {
+            pi,
+            si,
+            t: tc,
+            h,
+            is_min,
+            y: ys,
+            edge,
+        } in cands.iter()
+        {
             let p = probes[pi];
             let cut = if is_min {
                 ex.min[p] + 0.15 * (offsets[pi] - ex.min[p]).abs() + 1e-9
@@ -612,7 +906,7 @@ impl Modal {
                     segs.iter().rev().find(|g| g.ta <= t).unwrap_or(&segs[si])
                 }
             };
-            let exact = |t: f64| -> (f64, f64, f64) {
+            let mut exact = |t: f64| -> (f64, f64, f64) {
                 let seg = seg_at(t);
                 let (mut y0, mut y1, mut y2) = (offsets[pi], 0.0, 0.0);
                 let w = &wup[pi * nu..(pi + 1) * nu];
@@ -625,8 +919,9 @@ impl Modal {
                 }
                 if seg.forced {
                     let c = &seg.coef[pi * nr..(pi + 1) * nr];
+                    harmonic_phasors(om, multiples, t, zh);
                     for r in 0..nr {
-                        let z = c[r] * C64::from_polar(1.0, om[r] * t);
+                        let z = c[r] * zh[r];
                         y0 += z.re;
                         y1 += (z * C64::new(0.0, om[r])).re;
                         y2 -= z.re * om[r] * om[r];
@@ -635,19 +930,61 @@ impl Modal {
                 (y0, y1, y2)
             };
             let (lo, hi) = if !across {
-                ((tc - dt).max(segs[si].ta), (tc + dt).min(segs[si].tb))
+                ((tc - h).max(segs[si].ta), (tc + h).min(segs[si].tb))
             } else {
-                (tc - dt, tc + dt)
+                (tc - h, tc + h)
             };
+            if edge {
+                // A root of y' inside the bracket, by Newton safeguarded by bisection.
+                let (mut a, mut b) = (tc, tc + h);
+                let (da, db) = (exact(a).1, exact(b).1);
+                if da * db >= 0.0 || da.is_nan() || db.is_nan() {
+                    continue;
+                }
+                let rising = da < 0.0;
+                let mut t = 0.5 * (a + b);
+                for _ in 0..40 {
+                    let (_, d1, d2) = exact(t);
+                    if (d1 < 0.0) == rising {
+                        a = t;
+                    } else {
+                        b = t;
+                    }
+                    let nt = t - d1 / d2;
+                    t = if d2 != 0.0 && nt > a && nt < b {
+                        nt
+                    } else {
+                        0.5 * (a + b)
+                    };
+                    if (b - a) < 1e-9 * h.max(1e-12) || d1 == 0.0 {
+                        break;
+                    }
+                }
+                let yv = exact(t).0;
+                if is_min {
+                    if yv < ex.min[p] {
+                        ex.min[p] = yv;
+                    }
+                    if yv <= 0.0 {
+                        let w = usize::from(p == probe::LOAD_REAR);
+                        refined_liftoff[w] = refined_liftoff[w].min(t);
+                    }
+                } else if yv.abs() > ex.abs_max[p] {
+                    ex.abs_max[p] = yv.abs();
+                }
+                continue;
+            }
             // Newton on y' = 0 from the sample, kept inside the sample's neighbourhood; once the
             // step is small, the Taylor value at the vertex ends it (error of the order of the
             // third derivative times step³).
             let mut t = tc;
             let mut best = ys;
+            let mut t_best = tc;
             for _ in 0..6 {
                 let (y0, d1, d2) = exact(t);
                 if (is_min && y0 < best) || (!is_min && y0.abs() > best.abs()) {
                     best = y0;
+                    t_best = t;
                 }
                 // An extremum of the right kind: a maximum of |y| (y'' against y) or a minimum.
                 let right_kind = if is_min { d2 > 0.0 } else { d2 * y0 < 0.0 };
@@ -655,7 +992,7 @@ impl Modal {
                     break;
                 }
                 let step = -d1 / d2;
-                if step.abs() < 0.02 * dt && t + step >= lo && t + step <= hi {
+                if step.abs() < 0.02 * h && t + step >= lo && t + step <= hi {
                     let yv = y0 + 0.5 * d1 * step;
                     if (is_min && yv < best) || (!is_min && yv.abs() > best.abs()) {
                         best = yv;
@@ -668,6 +1005,10 @@ impl Modal {
                 if best < ex.min[p] {
                     ex.min[p] = best;
                 }
+                if best <= 0.0 {
+                    let w = usize::from(p == probe::LOAD_REAR);
+                    refined_liftoff[w] = refined_liftoff[w].min(t_best);
+                }
             } else if best.abs() > ex.abs_max[p] {
                 ex.abs_max[p] = best.abs();
             }
@@ -677,8 +1018,8 @@ impl Modal {
             .enumerate()
         {
             if probes.contains(&p) && ex.liftoff_s[w].is_none() && ex.min[p] <= 0.0 {
-                // Refined below zero between samples: take the nearest candidate's time.
-                ex.liftoff_s[w] = cands.iter().find(|c| c.3 && probes[c.0] == p).map(|c| c.2);
+                // Below zero only between samples: the time of the refined minimum.
+                ex.liftoff_s[w] = refined_liftoff[w].is_finite().then_some(refined_liftoff[w]);
             }
         }
         for p in 0..probe::COUNT {
@@ -694,7 +1035,130 @@ impl Modal {
     }
 }
 
+/// Largest step is 2^MAX_LEVEL times the base step.
+const MAX_LEVEL: usize = 6;
+
+/// A component whose amplitude is below this fraction of the largest |y − offset| sampled so
+/// far does not hold the step down (it moves a sampled value by less than twice that, and the
+/// refinement evaluates the exact sum anyway).
+const NEGLIGIBLE: f64 = 1e-4;
+
+/// A sampled local extreme to refine.
+struct Cand {
+    /// Probe (index into the wanted probes) and segment.
+    pi: usize,
+    si: usize,
+    /// Time of the sample, s, and the longer step on either side of it.
+    t: f64,
+    h: f64,
+    /// A minimum (tire loads) rather than a largest |y|.
+    is_min: bool,
+    /// Sampled value.
+    y: f64,
+    /// A bracket [t, t + h] next to an edge rather than a sampled local extreme at t.
+    edge: bool,
+}
+
+/// When every ω_r is an integer multiple m_r of the smallest non-zero one (Fourier series,
+/// sinusoids), writes the m_r into `out` and returns true, so the phasors e^{iω_r t} come from
+/// one sine and cosine by products.
+fn integer_multiples(om: &[f64], out: &mut Vec<u32>) -> bool {
+    out.clear();
+    let base = om
+        .iter()
+        .copied()
+        .filter(|&w| w > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    if !base.is_finite() {
+        return false;
+    }
+    for &w in om {
+        let m = (w / base).round();
+        if (w - m * base).abs() > 1e-12 * w.max(base) || m > 4096.0 {
+            return false;
+        }
+        out.push(m as u32);
+    }
+    true
+}
+
+/// Clears `v` and fills it with `n` copies of `x`.
+fn reuse<T: Clone>(v: &mut Vec<T>, n: usize, x: T) -> &mut Vec<T> {
+    v.clear();
+    v.resize(n, x);
+    v
+}
+
+/// Buffers of [`Modal::extremes`], kept between calls.
+#[derive(Default)]
+struct Work {
+    om: Vec<f64>,
+    amp: Vec<C64>,
+    inv: Vec<C64>,
+    lag: Vec<C64>,
+    e: Vec<C64>,
+    beta: Vec<C64>,
+    wup: Vec<C64>,
+    offsets: Vec<f64>,
+    segs: Vec<Segment>,
+    eta: Vec<C64>,
+    ph: Vec<C64>,
+    mul_re: Vec<f64>,
+    mul_im: Vec<f64>,
+    speed_of: Vec<f64>,
+    pre: Vec<f64>,
+    pim: Vec<f64>,
+    zh: Vec<C64>,
+    scale: Vec<f64>,
+    last: Vec<(f64, f64)>,
+    cands: Vec<Cand>,
+    y: Vec<f64>,
+    multiples: Vec<u32>,
+    slope: Vec<C64>,
+    d_start: Vec<f64>,
+    d_pre: Vec<f64>,
+}
+
+thread_local! {
+    static WORK: std::cell::Cell<Work> = std::cell::Cell::new(Work::default());
+}
+
+/// e^{iω_r t} for every harmonic, by powers of the base phasor when `multiples` is known.
+#[inline]
+fn harmonic_phasors(om: &[f64], multiples: Option<&[u32]>, t: f64, out: &mut [C64]) {
+    match multiples {
+        Some(m) => {
+            // ω_r = m_r·base; the terms come in ascending order, so the power is carried on.
+            let base = om
+                .iter()
+                .zip(m)
+                .find(|(_, &k)| k > 0)
+                .map_or(0.0, |(&w, &k)| w / f64::from(k));
+            let e1 = C64::from_polar(1.0, base * t);
+            let mut pw = C64::new(1.0, 0.0);
+            let mut at = 0u32;
+            for (o, &k) in out.iter_mut().zip(m) {
+                if k < at {
+                    pw = C64::new(1.0, 0.0);
+                    at = 0;
+                }
+                while at < k {
+                    pw *= e1;
+                    at += 1;
+                }
+                *o = pw;
+            }
+        }
+        None => {
+            for (o, &w) in out.iter_mut().zip(om) {
+                *o = C64::from_polar(1.0, w * t);
+            }
+        }
+    }
+}
+
 /// One stretch between wheel entries and exits.
+#[derive(Default)]
 struct Segment {
     ta: f64,
     tb: f64,
@@ -703,4 +1167,6 @@ struct Segment {
     eta: Vec<C64>,
     /// Harmonic coefficients per probe and harmonic (np × nr).
     coef: Vec<C64>,
+    /// e^{iω_r ta} per harmonic.
+    phasors_at_ta: Vec<C64>,
 }
