@@ -7,6 +7,8 @@
 //!   back to data (dragging the profile).
 //! - [`SideView`] + [`draw_side_view`]: one frame of the crossing animation, a pure function of
 //!   the vehicle's geometry, its displacements q at that instant and the road.
+//! - [`coeffs`]: the bar chart of the Fourier coefficients (dragged in the page);
+//!   [`convergence`]: an optimizer run's best and mean objective per generation.
 //!
 //! Text uses the backend's fonts: the browser's on a canvas; plotters' built-in size estimate
 //! and SVG `<text>` natively (no font files: the `ttf` feature is off).
@@ -22,6 +24,7 @@ use crate::profile::Profile;
 use crate::sim::{probe, Crossing};
 use crate::G;
 
+pub mod coeffs;
 pub mod convergence;
 
 /// Colour of the car in every chart.
