@@ -160,3 +160,197 @@ fn an_old_link_without_the_new_options_still_decodes_with_the_defaults() {
     let hash = format!("#d={}", base64url_encode(bad.to_string().as_bytes()));
     assert!(Design::from_hash(&hash).is_err());
 }
+
+// ---- the mounted page: coefficient bars and the optimize panel's settings ---------------------
+
+/// Mounts index.html's body into this test page once and starts the app on it (no CSS: the
+/// canvases keep their HTML sizes).
+fn mount_page() -> web_sys::Document {
+    let doc = web_sys::window().unwrap().document().unwrap();
+    if doc.get_element_by_id("profile-chart").is_none() {
+        let html = include_str!("../index.html");
+        let body = html
+            .split("<body>")
+            .nth(1)
+            .and_then(|b| b.split("</body>").next())
+            .unwrap();
+        let page = doc.create_element("div").unwrap();
+        page.set_inner_html(body);
+        doc.body().unwrap().append_child(&page).unwrap();
+        hump::web::start().unwrap();
+    }
+    doc
+}
+
+fn input(id: &str) -> web_sys::HtmlInputElement {
+    web_sys::window()
+        .unwrap()
+        .document()
+        .unwrap()
+        .get_element_by_id(id)
+        .unwrap_or_else(|| panic!("no #{id}"))
+        .dyn_into()
+        .unwrap()
+}
+
+fn fire(id: &str, event: &str) {
+    let init = web_sys::EventInit::new();
+    init.set_bubbles(true);
+    let e = web_sys::Event::new_with_event_init_dict(event, &init).unwrap();
+    input(id).dispatch_event(&e).unwrap();
+}
+
+/// A pointer event at the viewport point (x, y) on the coefficient chart.
+fn pointer(kind: &str, (x, y): (f64, f64)) {
+    let init = web_sys::PointerEventInit::new();
+    init.set_bubbles(true);
+    init.set_cancelable(true);
+    init.set_pointer_id(7);
+    init.set_pointer_type("touch");
+    init.set_is_primary(true);
+    init.set_client_x(x.round() as i32);
+    init.set_client_y(y.round() as i32);
+    let e = web_sys::PointerEvent::new_with_event_init_dict(kind, &init).unwrap();
+    let c = web_sys::window()
+        .unwrap()
+        .document()
+        .unwrap()
+        .get_element_by_id("coeff-chart")
+        .unwrap();
+    c.dispatch_event(&e).unwrap();
+}
+
+async fn sleep_ms(ms: i32) {
+    let p = js_sys::Promise::new(&mut |resolve, _| {
+        web_sys::window()
+            .unwrap()
+            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms)
+            .unwrap();
+    });
+    wasm_bindgen_futures::JsFuture::from(p).await.unwrap();
+}
+
+fn num(id: &str) -> f64 {
+    input(id).value().parse().unwrap()
+}
+
+/// The design the page last saved to localStorage.
+fn stored_design() -> Design {
+    let text = web_sys::window()
+        .unwrap()
+        .local_storage()
+        .unwrap()
+        .unwrap()
+        .get_item(hump::web::state::STORAGE_KEY)
+        .unwrap()
+        .expect("nothing saved");
+    Design::from_json(&text).unwrap()
+}
+
+fn chart_label() -> String {
+    mount_page()
+        .get_element_by_id("coeff-chart")
+        .unwrap()
+        .get_attribute("aria-label")
+        .unwrap_or_default()
+}
+
+#[wasm_bindgen_test]
+async fn dragging_a_coefficient_bar_moves_the_slider_the_number_box_and_the_saved_design() {
+    mount_page();
+    // Start from a known Fourier design through a preset.
+    let preset: web_sys::HtmlSelectElement = mount_page()
+        .get_element_by_id("preset")
+        .unwrap()
+        .dyn_into()
+        .unwrap();
+    preset.set_value("case3");
+    preset
+        .dispatch_event(&web_sys::Event::new("change").unwrap())
+        .unwrap();
+    assert!(
+        (num("a1") - 6.91).abs() < 0.01,
+        "a1 = {}",
+        input("a1").value()
+    );
+    assert!(chart_label().contains("a1 +6.91"), "{}", chart_label());
+
+    // Press on bar a1 at 4 cm, drag it to −3 cm, release.
+    pointer(
+        "pointerdown",
+        hump::web::coeffs::bar_point(1, 4.0).expect("bars drawn"),
+    );
+    assert!(
+        (num("a1") - 4.0).abs() < 0.2,
+        "a1 = {}",
+        input("a1").value()
+    );
+    assert_eq!(input("a1-num").value(), input("a1").value());
+    pointer(
+        "pointermove",
+        hump::web::coeffs::bar_point(1, -3.0).unwrap(),
+    );
+    assert!(
+        (num("a1") + 3.0).abs() < 0.2,
+        "a1 = {}",
+        input("a1").value()
+    );
+    assert_eq!(input("a1-num").value(), input("a1").value());
+    pointer("pointerup", hump::web::coeffs::bar_point(1, -3.0).unwrap());
+    let a1 = num("a1");
+    assert!(
+        chart_label().contains(&format!("a1 {a1:+.2}")),
+        "{}",
+        chart_label()
+    );
+    // The other coefficients stayed.
+    assert!((num("a2") - 0.31).abs() < 0.01);
+    // Past the slider's bound the value is clamped to it.
+    pointer("pointerdown", hump::web::coeffs::bar_point(2, 1.0).unwrap());
+    pointer(
+        "pointermove",
+        hump::web::coeffs::bar_point(2, 80.0).unwrap(),
+    );
+    pointer("pointerup", hump::web::coeffs::bar_point(2, 80.0).unwrap());
+    assert_eq!(num("a2"), 20.0);
+    // Saved like a slider change (the page writes after 400 ms of quiet).
+    sleep_ms(700).await;
+    let Profile::Fourier { coefficients_m, .. } = stored_design().profile else {
+        panic!("not a Fourier design");
+    };
+    assert!(
+        (coefficients_m[0] - a1 / 100.0).abs() < 1e-9,
+        "{coefficients_m:?}"
+    );
+    assert!((coefficients_m[1] - 0.2).abs() < 1e-9, "{coefficients_m:?}");
+
+    // Sliders move the bars too.
+    input("a3").set_value("-5");
+    fire("a3", "input");
+    fire("a3", "change");
+    assert!(chart_label().contains("a3 -5.00"), "{}", chart_label());
+
+    // A shape that is not a Fourier series: no bars, a caption, and a press changes nothing.
+    preset.set_value("speed-table");
+    preset
+        .dispatch_event(&web_sys::Event::new("change").unwrap())
+        .unwrap();
+    assert!(
+        chart_label().contains("convert to Fourier to edit coefficients"),
+        "{}",
+        chart_label()
+    );
+    let before = input("a1").value();
+    pointer("pointerdown", hump::web::coeffs::bar_point(1, 5.0).unwrap());
+    pointer("pointerup", hump::web::coeffs::bar_point(1, 5.0).unwrap());
+    assert_eq!(input("a1").value(), before);
+    assert!(!matches!(
+        stored_design_after(700).await.profile,
+        Profile::Fourier { .. }
+    ));
+}
+
+async fn stored_design_after(ms: i32) -> Design {
+    sleep_ms(ms).await;
+    stored_design()
+}

@@ -820,6 +820,7 @@ impl App {
         if let Some(sel) = by_id::<HtmlSelectElement>("enveloping") {
             sel.set_value(s.enveloping.key());
         }
+        super::coeffs::show(&self.design.profile, self.terms);
     }
 
     fn on_coeff_input(&mut self, id: &str, committed: bool) {
@@ -897,6 +898,7 @@ impl App {
             "preset-source",
             &matching.map_or(String::new(), |p| format!("Source: {}", p.source)),
         );
+        super::coeffs::show(&self.design.profile, self.terms);
         self.changed();
     }
 

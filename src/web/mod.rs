@@ -7,10 +7,11 @@
 //! repaints every view, so a burst of slider events costs one evaluation per frame.
 //!
 //! Layout: [`state`] (the serde design, URL codec), `dom` (DOM helpers), `app` (the page's
-//! state machine and drawing), [`optimize`] (the optimize panel: weights, GA/DE, slices per
-//! frame, convergence chart).
+//! state machine and drawing), [`coeffs`] (the draggable bar chart of the coefficients),
+//! [`optimize`] (the optimize panel: weights, GA/DE, slices per frame, convergence chart).
 
 mod app;
+pub mod coeffs;
 mod dom;
 pub mod optimize;
 pub mod state;
@@ -35,6 +36,7 @@ pub fn start() -> Result<(), JsValue> {
         dom::set_text("message", &format!("The page could not start: {text}"));
         return Err(e);
     }
+    coeffs::mount();
     optimize::mount();
     expose_bench()?;
     mark_ready()?;

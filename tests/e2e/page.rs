@@ -9,6 +9,7 @@
 //! | `profile-chart`, `sweep-chart`, `animation` | `<canvas>` |
 //! | `liftoff-car`, `liftoff-truck` | text: lift-off speed in km/h, or `none` |
 //! | `message` | where errors appear |
+//! | `coeff-chart` | `<canvas>`; `data-plot` (plotting area, CSS px), `data-range-cm` |
 //! | `<body data-ready="true">` | the module started |
 //!
 //! Each check is recorded on its own and the run goes on after a failure (only a page that
@@ -109,6 +110,13 @@ impl Run<'_> {
         .await;
         let reload = self.reload_restores().await;
         self.record("a reload restores the design", reload).await;
+        let bars = self.bar_drag_moves_a1().await;
+        self.record(
+            "dragging bar a1 of coeff-chart sets a1, its number box and the profile chart",
+            bars,
+        )
+        .await;
+        self.shot("02-bars").await;
         self.shot("99-final").await;
     }
 
@@ -170,6 +178,7 @@ impl Run<'_> {
                     ["liftoff-car", "*"],
                     ["liftoff-truck", "*"],
                     ["message", "*"],
+                    ["coeff-chart", "canvas"],
                 ])],
             )
             .await?;
@@ -429,6 +438,69 @@ impl Run<'_> {
             }
             join(problems)
         }
+    }
+
+    /// A press, a move and a release on bar a1 (synthetic pointer events at the position the
+    /// canvas's `data-plot` and `data-range-cm` give), to a value of its own.
+    async fn bar_drag_moves_a1(&self) -> Step {
+        self.settle().await?;
+        let profile_before = self.canvas("profile-chart").await?;
+        let got = self
+            .browser
+            .js(
+                "drag bar a1",
+                r#"
+                const c = document.getElementById('coeff-chart');
+                if (!c || !c.dataset.plot) return null;
+                c.scrollIntoView({ block: 'center' });
+                const [l, t, r, b] = c.dataset.plot.split(' ').map(Number);
+                const R = Number(c.dataset.rangeCm);
+                const n = document.querySelectorAll('#coeffs input[type=range][id^=a]').length;
+                const a1 = Number(document.getElementById('a1').value);
+                const target = a1 > 0 ? -R / 2 : R / 2;
+                const box = c.getBoundingClientRect();
+                const x = box.left + c.clientLeft + l + (r - l) * 0.5 / n;
+                const y = v => box.top + c.clientTop + t + (b - t) * (R - v) / (2 * R);
+                const fire = (type, v) => c.dispatchEvent(new PointerEvent(type, {
+                    bubbles: true, cancelable: true, pointerId: 5, isPrimary: true,
+                    pointerType: 'mouse', clientX: x, clientY: y(v) }));
+                fire('pointerdown', a1);
+                fire('pointermove', target);
+                fire('pointerup', target);
+                return [target, Number(document.getElementById('a1').value),
+                        document.getElementById('a1-num').value,
+                        (b - t) / (2 * R)];
+                "#,
+                vec![],
+            )
+            .await?;
+        let Some([target, a1, num, px_per_cm]) = got.as_array().map(Vec::as_slice) else {
+            return Err(format!("#coeff-chart is missing or not drawn ({got})"));
+        };
+        let (target, a1, px_per_cm) = (
+            target.as_f64().unwrap_or(f64::NAN),
+            a1.as_f64().unwrap_or(f64::NAN),
+            px_per_cm.as_f64().unwrap_or(f64::NAN),
+        );
+        say(&format!(
+            "e2e:       bar a1 dragged to {target} cm: a1 = {a1}, number box {num}"
+        ));
+        let mut problems = Vec::new();
+        // The pointer lands on whole pixels: one pixel of tolerance.
+        let close = (a1 - target).abs() <= 1.0 / px_per_cm + 0.01;
+        if !close {
+            problems.push(format!("a1 is {a1}, expected about {target}"));
+        }
+        if num.as_str().and_then(|t| t.parse::<f64>().ok()) != Some(a1) {
+            problems.push(format!("a1-num shows {num}, the slider {a1}"));
+        }
+        if let Err(e) = self
+            .wait_canvas_changed("profile-chart", &profile_before)
+            .await
+        {
+            problems.push(e);
+        }
+        join(problems)
     }
 
     // --- page helpers --------------------------------------------------------------------
