@@ -354,3 +354,49 @@ async fn stored_design_after(ms: i32) -> Design {
     sleep_ms(ms).await;
     stored_design()
 }
+
+#[wasm_bindgen_test]
+async fn the_optimize_panel_settings_are_saved_and_bad_ones_are_flagged() {
+    mount_page();
+    let population = input("opt-population");
+    population.set_value("57");
+    fire("opt-population", "input");
+    fire("opt-population", "change");
+    input("opt-seed").set_value("1234");
+    fire("opt-seed", "change");
+    let envelope = input("opt-envelope");
+    envelope.set_checked(true);
+    fire("opt-envelope", "change");
+    let d = stored_design_after(700).await;
+    assert_eq!(d.optimize.population, 57);
+    assert_eq!(d.optimize.seed, Some(1234));
+    assert!(d.optimize.envelope);
+    // The link carries them too.
+    let hash = web_sys::window().unwrap().location().hash().unwrap();
+    assert_eq!(
+        Design::from_hash(&hash).unwrap().unwrap().optimize,
+        d.optimize
+    );
+    // A bad value is flagged; the last good one stays in the design.
+    population.set_value("1");
+    fire("opt-population", "change");
+    assert_eq!(
+        population.get_attribute("aria-invalid").as_deref(),
+        Some("true")
+    );
+    let msg = mount_page()
+        .get_element_by_id("opt-message")
+        .unwrap()
+        .text_content()
+        .unwrap_or_default();
+    assert!(
+        msg.contains("Population") && msg.contains("last good"),
+        "{msg}"
+    );
+    assert_eq!(stored_design_after(700).await.optimize.population, 57);
+    // Correcting it clears the flag.
+    population.set_value("40");
+    fire("opt-population", "change");
+    assert_eq!(population.get_attribute("aria-invalid"), None);
+    assert_eq!(stored_design_after(700).await.optimize.population, 40);
+}

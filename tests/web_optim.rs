@@ -260,3 +260,162 @@ fn durations_read_well() {
     assert_eq!(fmt_duration(65_000.0), "1 min 05 s");
     assert_eq!(fmt_duration(-1.0), "0.0 s");
 }
+
+// ---- the panel's settings in the design (link, localStorage, JSON) ---------------------------
+
+use hump::web::optimize::OptimizeSettings;
+use hump::web::state::{base64url_encode, Design};
+
+#[wasm_bindgen_test]
+fn the_default_settings_are_the_default_form() {
+    let d = OptimizeSettings::default();
+    assert_eq!(d.case, "1");
+    assert_eq!(d.custom_weights, [1.0; 4]);
+    assert_eq!(d.algorithm, "ga");
+    assert_eq!((d.population, d.generations, d.preci), (30, 100, 24));
+    assert_eq!((d.ggap, d.f, d.cr), (0.9, 0.5, 0.9));
+    assert!(!d.no_dip && !d.envelope);
+    assert_eq!(
+        (
+            d.min_length_m,
+            d.min_liftoff_car_kmh,
+            d.min_liftoff_truck_kmh
+        ),
+        (None, None, None)
+    );
+    assert_eq!(d.seed, None);
+    let form = PanelInput::default();
+    assert_eq!(form.custom_weights, "1, 1, 1, 1");
+    assert_eq!(form.population, "30");
+    assert_eq!(form.ggap, "0.9");
+    assert_eq!(form.seed, "");
+    assert_eq!(form.settings(None).unwrap(), d);
+    d.validate().unwrap();
+}
+
+fn custom_settings() -> OptimizeSettings {
+    OptimizeSettings {
+        case: "custom".into(),
+        custom_weights: [2.5, 0.0, 1.0, 0.125],
+        algorithm: "de".into(),
+        population: 24,
+        generations: 750,
+        ggap: 0.8,
+        preci: 20,
+        f: 0.65,
+        cr: 0.35,
+        no_dip: true,
+        envelope: true,
+        min_length_m: Some(3.7),
+        min_liftoff_car_kmh: Some(55.5),
+        min_liftoff_truck_kmh: None,
+        seed: Some(987_654_321),
+    }
+}
+
+#[wasm_bindgen_test]
+fn settings_round_trip_through_the_form_the_url_and_json() {
+    let s = custom_settings();
+    s.validate().unwrap();
+    // Form and back (what the page shows and reads).
+    let form = PanelInput::from(&s);
+    assert_eq!(form.custom_weights, "2.5, 0, 1, 0.125");
+    assert_eq!(form.min_liftoff_truck_kmh, "");
+    assert_eq!(form.settings(None).unwrap(), s);
+    // The plan of the form is the run these settings describe.
+    let plan = form.plan(30.0, 5.88).unwrap();
+    assert_eq!(plan.problem.weights, [2.5, 0.0, 1.0, 0.125]);
+    assert_eq!(plan.seed, Some(987_654_321));
+    assert!(matches!(
+        plan.optimizer,
+        hump::web::optimize::Optimizer::De(ref d) if d.np == 24 && d.maxgen == 750 && d.f == 0.65 && d.cr == 0.35
+    ));
+    assert_eq!(plan.problem.constraints.min_length_m, Some(3.7));
+    // The design's link and JSON.
+    let mut d = Design::default();
+    d.optimize = s.clone();
+    let back = Design::from_hash(&d.to_hash()).unwrap().unwrap();
+    assert_eq!(back.optimize, s);
+    assert_eq!(back, d);
+    assert_eq!(Design::from_json(&d.to_json()).unwrap(), d);
+    let json = d.to_json();
+    assert!(json.contains(r#""optimize": {"#), "{json}");
+    assert!(json.contains(r#""seed": 987654321"#), "{json}");
+}
+
+#[wasm_bindgen_test]
+fn an_old_design_without_the_optimizer_settings_still_loads() {
+    let mut d = Design::default();
+    d.settings.crossing_kmh = 44.0;
+    let mut v = serde_json::to_value(&d).unwrap();
+    v.as_object_mut().unwrap().remove("optimize");
+    assert!(!v.to_string().contains("optimize"));
+    let hash = format!("#d={}", base64url_encode(v.to_string().as_bytes()));
+    let back = Design::from_hash(&hash).unwrap().unwrap();
+    assert_eq!(back.optimize, OptimizeSettings::default());
+    assert_eq!(back.settings.crossing_kmh, 44.0);
+    let back = Design::from_json(&v.to_string()).unwrap();
+    assert_eq!(back.optimize, OptimizeSettings::default());
+    // Only some fields: the rest are the defaults.
+    v["optimize"] = serde_json::json!({ "algorithm": "de", "population": 12 });
+    let back = Design::from_json(&v.to_string()).unwrap();
+    assert_eq!(back.optimize.algorithm, "de");
+    assert_eq!(back.optimize.population, 12);
+    assert_eq!(back.optimize.generations, 100);
+}
+
+#[wasm_bindgen_test]
+fn corrupt_optimizer_settings_are_refused_with_a_message_naming_the_field() {
+    let base = serde_json::to_value(Design::default()).unwrap();
+    for (key, value, says) in [
+        ("population", serde_json::json!(1), "Population"),
+        ("generations", serde_json::json!(0), "Generations"),
+        (
+            "algorithm",
+            serde_json::json!("annealing"),
+            "unknown algorithm",
+        ),
+        ("case", serde_json::json!("7"), "unknown weight case"),
+        ("ggap", serde_json::json!(3.0), "GGAP"),
+        ("f", serde_json::json!(9.0), "F"),
+        (
+            "custom_weights",
+            serde_json::json!([0, 0, 0, 0]),
+            "not all four",
+        ),
+        ("min_length_m", serde_json::json!(-2.0), "Minimum length"),
+        // Wrong types: serde's message (the page shows it in #message).
+        ("seed", serde_json::json!(-4), "expected u64"),
+        ("population", serde_json::json!("many"), "expected usize"),
+        ("temperature", serde_json::json!(3), "temperature"),
+    ] {
+        let mut v = base.clone();
+        v["optimize"] = serde_json::json!({ key: value });
+        let hash = format!("#d={}", base64url_encode(v.to_string().as_bytes()));
+        let e = Design::from_hash(&hash).unwrap_err();
+        assert!(e.contains(says), "{key}: {e}");
+        assert!(Design::from_json(&v.to_string()).is_err(), "{key}");
+    }
+    // DE needs at least 4 members.
+    let mut v = base.clone();
+    v["optimize"] = serde_json::json!({ "algorithm": "de", "population": 3 });
+    let e = Design::from_json(&v.to_string()).unwrap_err();
+    assert!(e.contains("optimize panel") && e.contains("from 4"), "{e}");
+}
+
+#[wasm_bindgen_test]
+fn fields_the_run_does_not_use_keep_their_last_good_value_while_typing() {
+    let last = custom_settings();
+    // DE is chosen: a half-typed GGAP keeps the stored one, a bad F is an error.
+    let form = PanelInput {
+        ggap: "0.".into(),
+        ..PanelInput::from(&last)
+    };
+    assert_eq!(form.settings(Some(&last)).unwrap(), last);
+    assert_eq!(form.settings(None).unwrap_err().field, "opt-ggap");
+    let form = PanelInput {
+        f: "x".into(),
+        ..PanelInput::from(&last)
+    };
+    assert_eq!(form.settings(Some(&last)).unwrap_err().field, "opt-f");
+}

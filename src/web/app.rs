@@ -169,6 +169,15 @@ pub(crate) fn use_profile(profile: Profile) -> bool {
     .is_some()
 }
 
+/// Keeps the optimize panel's settings in the design (saved with it, nothing recomputed).
+pub(crate) fn set_optimize_settings(s: super::optimize::OptimizeSettings) -> bool {
+    with_app(|app| {
+        app.design.optimize = s;
+        app.schedule_persist();
+    })
+    .is_some()
+}
+
 /// The design of the link, else the saved one, else the default; with a note on what failed.
 fn initial_design() -> (Design, String) {
     let hash = dom::window()
@@ -1949,6 +1958,7 @@ impl App {
                     _ => 5,
                 };
                 self.design = d;
+                super::optimize::show_settings(&self.design.optimize);
                 self.refs_stale = true;
                 self.rebuild_sliders();
                 self.build_vehicle_editors();

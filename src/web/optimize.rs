@@ -8,14 +8,19 @@
 //! panel runs one slice per animation frame. The clock (`performance.now()`) is read here only;
 //! the optimizer core never reads it.
 //!
-//! The pure parts ([`PanelInput::plan`], [`parse_weights`], [`SliceRunner`]) are tested in the
-//! browser by tests/web_optim.rs.
+//! The panel's settings (not a run) are part of the design ([`OptimizeSettings`] in
+//! [`super::state::Design`]), so the link and localStorage keep them: every edit that checks
+//! out is stored, a bad one is flagged and the last good value kept.
+//!
+//! The pure parts ([`PanelInput::plan`], [`PanelInput::settings`], [`parse_weights`],
+//! [`SliceRunner`]) are tested in the browser by tests/web_optim.rs.
 
 use std::cell::RefCell;
 use std::fmt::Write as _;
 
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
+use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{HtmlButtonElement, HtmlCanvasElement, HtmlInputElement};
@@ -77,12 +82,10 @@ pub fn parse_weights(text: &str) -> Result<[f64; 4], String> {
 
 /// The weights of a case: "1", "2", "3" (the paper's Table 5) or "custom" (`custom` parsed).
 pub fn case_weights(case: &str, custom: &str) -> Result<[f64; 4], String> {
-    match case {
-        "1" => Ok(PAPER_CASES[0]),
-        "2" => Ok(PAPER_CASES[1]),
-        "3" => Ok(PAPER_CASES[2]),
-        "custom" => parse_weights(custom),
-        other => Err(format!("unknown weight case `{other}`")),
+    match paper_case(case) {
+        Some(q) => Ok(q),
+        None if case == "custom" => parse_weights(custom),
+        None => Err(unknown_case(case).message),
     }
 }
 
@@ -167,26 +170,181 @@ pub struct PanelInput {
     pub seed: String,
 }
 
-impl Default for PanelInput {
-    /// Case I, the paper's GA with a quick 100 generations.
+/// The optimize panel's settings as the design keeps them (the link, localStorage and the JSON
+/// export hold them in [`super::state::Design`]): the form, typed. A design stored before they
+/// were kept gets the defaults: Case I, the paper's GA with population 30 and a quick 100
+/// generations, GGAP 0.9, PRECI 24 (DE: F 0.5, CR 0.9), no constraints, no seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OptimizeSettings {
+    /// Weight case: "1", "2", "3" (the paper's Table 5) or "custom".
+    pub case: String,
+    /// The custom weights q1..q4 (each ≥ 0, not all 0); kept while a paper case is chosen.
+    pub custom_weights: [f64; 4],
+    /// "ga" (the paper's GA) or "de" (differential evolution).
+    pub algorithm: String,
+    /// Population: NIND of the GA (2 to 1000) or NP of DE (4 to 1000).
+    pub population: usize,
+    /// Generation limit, 1 to 100 000.
+    pub generations: usize,
+    /// GGAP of the GA, in (0, 1].
+    pub ggap: f64,
+    /// PRECI of the GA, bits per variable, 1 to 52.
+    pub preci: usize,
+    /// F of DE, in (0, 2].
+    pub f: f64,
+    /// CR of DE, in [0, 1].
+    pub cr: f64,
+    /// No dip below the road.
+    pub no_dip: bool,
+    /// The UK height envelope 25–100 mm.
+    pub envelope: bool,
+    /// Minimum length, m (> 0 and ≤ 6); None: none.
+    pub min_length_m: Option<f64>,
+    /// Minimum lift-off speed of the car, km/h (> 0 and ≤ 400); None: none.
+    pub min_liftoff_car_kmh: Option<f64>,
+    /// Minimum lift-off speed of the truck, km/h (> 0 and ≤ 400); None: none.
+    pub min_liftoff_truck_kmh: Option<f64>,
+    /// Seed of the next run; None: one is drawn at Start.
+    pub seed: Option<u64>,
+}
+
+impl Default for OptimizeSettings {
     fn default() -> Self {
-        PanelInput {
+        OptimizeSettings {
             case: "1".into(),
-            custom_weights: "1, 1, 1, 1".into(),
+            custom_weights: [1.0; 4],
             algorithm: "ga".into(),
-            population: "30".into(),
-            generations: "100".into(),
-            ggap: "0.9".into(),
-            preci: "24".into(),
-            f: "0.5".into(),
-            cr: "0.9".into(),
+            population: 30,
+            generations: 100,
+            ggap: 0.9,
+            preci: 24,
+            f: 0.5,
+            cr: 0.9,
             no_dip: false,
             envelope: false,
-            min_length_m: String::new(),
-            min_liftoff_car_kmh: String::new(),
-            min_liftoff_truck_kmh: String::new(),
-            seed: String::new(),
+            min_length_m: None,
+            min_liftoff_car_kmh: None,
+            min_liftoff_truck_kmh: None,
+            seed: None,
         }
+    }
+}
+
+impl OptimizeSettings {
+    /// Checks every field, also those the chosen case and algorithm do not use, by the rules of
+    /// the form ([`PanelInput::settings`]); the message names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        PanelInput::from(self)
+            .settings(None)
+            .map(|_| ())
+            .map_err(|e| e.message)
+    }
+
+    /// The plan of these (valid) settings.
+    fn run_plan(&self, design_kmh: f64, desired_ms2: f64) -> Result<RunPlan, FieldError> {
+        let weights = match paper_case(&self.case) {
+            Some(q) => q,
+            None if self.case == "custom" => self.custom_weights,
+            None => return Err(unknown_case(&self.case)),
+        };
+        let optimizer = match self.algorithm.as_str() {
+            "ga" => Optimizer::Ga(GaSettings {
+                nind: self.population,
+                maxgen: self.generations,
+                ggap: self.ggap,
+                preci: self.preci,
+                ..GaSettings::default()
+            }),
+            "de" => Optimizer::De(DeSettings {
+                np: self.population,
+                maxgen: self.generations,
+                f: self.f,
+                cr: self.cr,
+                ..DeSettings::default()
+            }),
+            other => return Err(unknown_algorithm(other)),
+        };
+        let constraints = Constraints {
+            no_dip: self.no_dip,
+            height_envelope_m: self.envelope.then_some(UK_HEIGHT_ENVELOPE_M),
+            min_length_m: self.min_length_m,
+            min_liftoff_car_kmh: self.min_liftoff_car_kmh,
+            min_liftoff_truck_kmh: self.min_liftoff_truck_kmh,
+        };
+        let problem = HumpSettings {
+            weights,
+            design_speed_kmh: design_kmh,
+            desired_above_ms2: desired_ms2,
+            constraints,
+            ..HumpSettings::default()
+        };
+        problem
+            .validate()
+            .map_err(|e| bad("opt-weights", format!("problem settings: {e}")))?;
+        Ok(RunPlan {
+            problem,
+            optimizer,
+            seed: self.seed,
+        })
+    }
+}
+
+/// The weights of the paper's case "1", "2" or "3".
+fn paper_case(case: &str) -> Option<[f64; 4]> {
+    match case {
+        "1" => Some(PAPER_CASES[0]),
+        "2" => Some(PAPER_CASES[1]),
+        "3" => Some(PAPER_CASES[2]),
+        _ => None,
+    }
+}
+
+fn unknown_case(case: &str) -> FieldError {
+    bad("opt-case", format!("unknown weight case `{case}`"))
+}
+
+fn unknown_algorithm(algorithm: &str) -> FieldError {
+    bad("opt-algorithm", format!("unknown algorithm `{algorithm}`"))
+}
+
+fn opt_text(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| v.to_string())
+}
+
+impl From<&OptimizeSettings> for PanelInput {
+    /// The form showing `s`.
+    fn from(s: &OptimizeSettings) -> Self {
+        PanelInput {
+            case: s.case.clone(),
+            custom_weights: s
+                .custom_weights
+                .iter()
+                .map(f64::to_string)
+                .collect::<Vec<_>>()
+                .join(", "),
+            algorithm: s.algorithm.clone(),
+            population: s.population.to_string(),
+            generations: s.generations.to_string(),
+            ggap: s.ggap.to_string(),
+            preci: s.preci.to_string(),
+            f: s.f.to_string(),
+            cr: s.cr.to_string(),
+            no_dip: s.no_dip,
+            envelope: s.envelope,
+            min_length_m: opt_text(s.min_length_m),
+            min_liftoff_car_kmh: opt_text(s.min_liftoff_car_kmh),
+            min_liftoff_truck_kmh: opt_text(s.min_liftoff_truck_kmh),
+            seed: s.seed.map_or(String::new(), |v| v.to_string()),
+        }
+    }
+}
+
+impl Default for PanelInput {
+    /// The form of [`OptimizeSettings::default`]: Case I, the paper's GA with a quick 100
+    /// generations.
+    fn default() -> Self {
+        PanelInput::from(&OptimizeSettings::default())
     }
 }
 
@@ -243,11 +401,41 @@ fn optional(
 }
 
 impl PanelInput {
-    /// Validates the form into a plan. `design_kmh` and `desired_ms2` are the design speed and
-    /// the desired value above it (the page's settings of section 2).
-    pub fn plan(&self, design_kmh: f64, desired_ms2: f64) -> Result<RunPlan, FieldError> {
-        let weights =
-            case_weights(&self.case, &self.custom_weights).map_err(|m| bad("opt-weights", m))?;
+    /// The settings the form holds, each field checked (the error names the input).
+    ///
+    /// With a `fallback`, a field that the chosen case and algorithm do not use (the custom
+    /// weights under a paper case, GGAP and PRECI under DE, F and CR under the GA) keeps the
+    /// fallback's value when it is not valid, as Start ignores it; without one, every field
+    /// must be valid (a stored design).
+    pub fn settings(
+        &self,
+        fallback: Option<&OptimizeSettings>,
+    ) -> Result<OptimizeSettings, FieldError> {
+        // A field the run does not use: its fallback when it does not parse.
+        fn unused<T: Copy>(
+            r: Result<T, FieldError>,
+            used: bool,
+            fallback: Option<T>,
+        ) -> Result<T, FieldError> {
+            match (r, fallback) {
+                (Err(_), Some(v)) if !used => Ok(v),
+                (r, _) => r,
+            }
+        }
+        let custom = self.case == "custom";
+        if paper_case(&self.case).is_none() && !custom {
+            return Err(unknown_case(&self.case));
+        }
+        let ga = match self.algorithm.as_str() {
+            "ga" => true,
+            "de" => false,
+            other => return Err(unknown_algorithm(other)),
+        };
+        let custom_weights = unused(
+            parse_weights(&self.custom_weights).map_err(|m| bad("opt-weights", m)),
+            custom,
+            fallback.map(|f| f.custom_weights),
+        )?;
         let generations = whole(
             "opt-generations",
             "Generations",
@@ -255,52 +443,67 @@ impl PanelInput {
             1,
             MAX_GENERATIONS,
         )?;
-        let optimizer = match self.algorithm.as_str() {
-            "ga" => Optimizer::Ga(GaSettings {
-                nind: whole(
-                    "opt-population",
-                    "Population",
-                    &self.population,
-                    2,
-                    MAX_POPULATION,
-                )?,
-                maxgen: generations,
-                ggap: real(
-                    "opt-ggap",
-                    "GGAP",
-                    &self.ggap,
-                    |v| v > 0.0 && v <= 1.0,
-                    "in (0, 1]",
-                )?,
-                preci: whole("opt-preci", "PRECI (bits per variable)", &self.preci, 1, 52)?,
-                ..GaSettings::default()
-            }),
-            "de" => Optimizer::De(DeSettings {
-                np: whole(
-                    "opt-population",
-                    "Population",
-                    &self.population,
-                    4,
-                    MAX_POPULATION,
-                )?,
-                maxgen: generations,
-                f: real("opt-f", "F", &self.f, |v| v > 0.0 && v <= 2.0, "in (0, 2]")?,
-                cr: real(
-                    "opt-cr",
-                    "CR",
-                    &self.cr,
-                    |v| (0.0..=1.0).contains(&v),
-                    "in [0, 1]",
-                )?,
-                ..DeSettings::default()
-            }),
-            other => return Err(bad("opt-algorithm", format!("unknown algorithm `{other}`"))),
+        let population = whole(
+            "opt-population",
+            "Population",
+            &self.population,
+            if ga { 2 } else { 4 },
+            MAX_POPULATION,
+        )?;
+        let ggap = unused(
+            real(
+                "opt-ggap",
+                "GGAP",
+                &self.ggap,
+                |v| v > 0.0 && v <= 1.0,
+                "in (0, 1]",
+            ),
+            ga,
+            fallback.map(|f| f.ggap),
+        )?;
+        let preci = unused(
+            whole("opt-preci", "PRECI (bits per variable)", &self.preci, 1, 52),
+            ga,
+            fallback.map(|f| f.preci),
+        )?;
+        let f = unused(
+            real("opt-f", "F", &self.f, |v| v > 0.0 && v <= 2.0, "in (0, 2]"),
+            !ga,
+            fallback.map(|f| f.f),
+        )?;
+        let cr = unused(
+            real(
+                "opt-cr",
+                "CR",
+                &self.cr,
+                |v| (0.0..=1.0).contains(&v),
+                "in [0, 1]",
+            ),
+            !ga,
+            fallback.map(|f| f.cr),
+        )?;
+        let max_length = HumpSettings::default().length_bounds_m.1;
+        let seed = match self.seed.trim() {
+            "" => None,
+            t => Some(t.parse::<u64>().map_err(|_| {
+                bad(
+                    "opt-seed",
+                    format!("Seed: `{t}` is not a whole number ≥ 0 (leave it empty to draw one)"),
+                )
+            })?),
         };
-        let defaults = HumpSettings::default();
-        let max_length = defaults.length_bounds_m.1;
-        let constraints = Constraints {
+        Ok(OptimizeSettings {
+            case: self.case.clone(),
+            custom_weights,
+            algorithm: self.algorithm.clone(),
+            population,
+            generations,
+            ggap,
+            preci,
+            f,
+            cr,
             no_dip: self.no_dip,
-            height_envelope_m: self.envelope.then_some(UK_HEIGHT_ENVELOPE_M),
+            envelope: self.envelope,
             min_length_m: optional(
                 "opt-min-length",
                 "Minimum length",
@@ -322,31 +525,16 @@ impl PanelInput {
                 400.0,
                 "km/h",
             )?,
-        };
-        let seed = match self.seed.trim() {
-            "" => None,
-            t => Some(t.parse::<u64>().map_err(|_| {
-                bad(
-                    "opt-seed",
-                    format!("Seed: `{t}` is not a whole number ≥ 0 (leave it empty to draw one)"),
-                )
-            })?),
-        };
-        let problem = HumpSettings {
-            weights,
-            design_speed_kmh: design_kmh,
-            desired_above_ms2: desired_ms2,
-            constraints,
-            ..defaults
-        };
-        problem
-            .validate()
-            .map_err(|e| bad("opt-weights", format!("problem settings: {e}")))?;
-        Ok(RunPlan {
-            problem,
-            optimizer,
             seed,
         })
+    }
+
+    /// Validates the form into a plan. `design_kmh` and `desired_ms2` are the design speed and
+    /// the desired value above it (the page's settings of section 2). Fields the chosen case
+    /// and algorithm do not use are not checked.
+    pub fn plan(&self, design_kmh: f64, desired_ms2: f64) -> Result<RunPlan, FieldError> {
+        self.settings(Some(&OptimizeSettings::default()))?
+            .run_plan(design_kmh, desired_ms2)
     }
 }
 
@@ -570,7 +758,9 @@ fn with_panel<R>(f: impl FnOnce(&mut Panel) -> R) -> Option<R> {
     })
 }
 
-const FIELDS: [&str; 11] = [
+const FIELDS: [&str; 13] = [
+    "opt-case",
+    "opt-algorithm",
     "opt-weights",
     "opt-population",
     "opt-generations",
@@ -651,18 +841,16 @@ pub fn mount() {
             with_panel(|p| p.on_frame());
         }))
     });
-    let d = PanelInput::default();
-    for (id, value) in [
-        ("opt-weights", &d.custom_weights),
-        ("opt-population", &d.population),
-        ("opt-generations", &d.generations),
-        ("opt-ggap", &d.ggap),
-        ("opt-preci", &d.preci),
-        ("opt-f", &d.f),
-        ("opt-cr", &d.cr),
-    ] {
-        dom::set_input(id, value);
-    }
+    // The form shows the design's settings (the link's, the stored ones or the defaults).
+    fill_form(
+        &super::app::current_design()
+            .map(|d| d.optimize)
+            .unwrap_or_default(),
+    );
+    // Every edit that checks out goes into the design (and so into the link and
+    // localStorage); a committed edit that does not is flagged and the last good value kept.
+    dom::listen_id("optimize", "input", |_| store_form(false));
+    dom::listen_id("optimize", "change", |_| store_form(true));
     if let Some(doc) = dom::document() {
         dom::listen(&doc, "input", |_| note_input());
         dom::listen(&doc, "pointermove", |e| {
@@ -702,6 +890,73 @@ pub fn mount() {
     });
     on_form_change();
     with_panel(|p| p.draw());
+}
+
+/// Puts `s` into the form (the design was loaded, imported or reset).
+pub(crate) fn show_settings(s: &OptimizeSettings) {
+    if by_id::<web_sys::Element>("optimize").is_none() {
+        return;
+    }
+    fill_form(s);
+}
+
+fn fill_form(s: &OptimizeSettings) {
+    let form = PanelInput::from(s);
+    for (id, value) in [("opt-case", &form.case), ("opt-algorithm", &form.algorithm)] {
+        if let Some(sel) = by_id::<web_sys::HtmlSelectElement>(id) {
+            sel.set_value(value);
+        }
+    }
+    for (id, value) in [
+        ("opt-weights", &form.custom_weights),
+        ("opt-population", &form.population),
+        ("opt-generations", &form.generations),
+        ("opt-ggap", &form.ggap),
+        ("opt-preci", &form.preci),
+        ("opt-f", &form.f),
+        ("opt-cr", &form.cr),
+        ("opt-min-length", &form.min_length_m),
+        ("opt-liftoff-car", &form.min_liftoff_car_kmh),
+        ("opt-liftoff-truck", &form.min_liftoff_truck_kmh),
+        ("opt-seed", &form.seed),
+    ] {
+        dom::set_input(id, value);
+    }
+    for (id, on) in [("opt-no-dip", form.no_dip), ("opt-envelope", form.envelope)] {
+        if let Some(cb) = by_id::<HtmlInputElement>(id) {
+            cb.set_checked(on);
+        }
+    }
+    on_form_change();
+}
+
+/// Reads the form into the design's optimizer settings when it checks out. `committed`: the
+/// edit is finished (a change event), so a bad value is flagged beside the panel.
+fn store_form(committed: bool) {
+    let Some(last) = super::app::current_design().map(|d| d.optimize) else {
+        return;
+    };
+    match read_input().settings(Some(&last)) {
+        Ok(s) => {
+            if FIELDS.iter().any(|f| {
+                by_id::<web_sys::Element>(f)
+                    .is_some_and(|e| e.get_attribute("aria-invalid").is_some())
+            }) {
+                clear_errors();
+            }
+            if s != last {
+                super::app::set_optimize_settings(s);
+            }
+        }
+        Err(e) => {
+            if committed {
+                show_error(&FieldError {
+                    message: format!("{}; the last good settings are kept.", e.message),
+                    ..e
+                });
+            }
+        }
+    }
 }
 
 fn on_form_change() {

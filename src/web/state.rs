@@ -1,8 +1,10 @@
-//! The page's whole state as one serde struct, [`Design`]: the profile, both vehicles and the
-//! settings. It is what the URL hash, localStorage and the JSON export hold.
+//! The page's whole state as one serde struct, [`Design`]: the profile, both vehicles, the
+//! settings of the views and of the optimize panel. It is what the URL hash, localStorage and
+//! the JSON export hold.
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use super::optimize::OptimizeSettings;
 use crate::model::{HalfCar, HalfTruck, Vehicle};
 use crate::profile::envelope::Enveloping;
 use crate::profile::{preset, Profile};
@@ -183,6 +185,10 @@ pub struct Design {
     /// Designs pinned as references on the charts.
     #[serde(default)]
     pub pinned: Vec<Profile>,
+    /// The optimize panel's settings (a design stored before they were kept gets the
+    /// defaults).
+    #[serde(default)]
+    pub optimize: OptimizeSettings,
 }
 
 mod vehicle_serde {
@@ -213,6 +219,7 @@ impl Default for Design {
             },
             settings: Settings::default(),
             pinned: Vec::new(),
+            optimize: OptimizeSettings::default(),
         }
     }
 }
@@ -239,6 +246,9 @@ impl Design {
             p.validate()
                 .map_err(|e| format!("pinned design {}: {e}", i + 1))?;
         }
+        self.optimize
+            .validate()
+            .map_err(|e| format!("optimize panel: {e}"))?;
         self.settings.validate()
     }
 

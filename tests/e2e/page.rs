@@ -10,6 +10,7 @@
 //! | `liftoff-car`, `liftoff-truck` | text: lift-off speed in km/h, or `none` |
 //! | `message` | where errors appear |
 //! | `coeff-chart` | `<canvas>`; `data-plot` (plotting area, CSS px), `data-range-cm` |
+//! | `opt-algorithm`, `opt-generations` | the optimize panel's `<select>` and number input |
 //! | `<body data-ready="true">` | the module started |
 //!
 //! Each check is recorded on its own and the run goes on after a failure (only a page that
@@ -117,6 +118,9 @@ impl Run<'_> {
         )
         .await;
         self.shot("02-bars").await;
+        let optimizer = self.optimizer_settings_kept().await;
+        self.record("the optimize panel's settings survive a reload", optimizer)
+            .await;
         self.shot("99-final").await;
     }
 
@@ -179,6 +183,8 @@ impl Run<'_> {
                     ["liftoff-truck", "*"],
                     ["message", "*"],
                     ["coeff-chart", "canvas"],
+                    ["opt-generations", "input[type=number]"],
+                    ["opt-algorithm", "select"],
                 ])],
             )
             .await?;
@@ -499,6 +505,52 @@ impl Run<'_> {
             .await
         {
             problems.push(e);
+        }
+        join(problems)
+    }
+
+    async fn optimizer_settings_kept(&self) -> Step {
+        let stored_before = self.stored_state().await?;
+        self.set_value("opt-algorithm", "de", &["change"]).await?;
+        self.set_value("opt-generations", "321", &["input", "change"])
+            .await?;
+        self.browser
+            .wait_until(
+                "the URL or localStorage to change",
+                "return (location.href + '\\n' + JSON.stringify(Object.assign({}, localStorage)))\
+                 !== arguments[0];",
+                vec![json!(stored_before)],
+                Duration::from_secs(10),
+            )
+            .await?;
+        // The write is debounced: let it finish before reloading.
+        tokio::time::sleep(Duration::from_millis(600)).await;
+        self.browser.reload().await?;
+        self.settle().await?;
+        let algorithm = self.value("opt-algorithm").await?;
+        let generations = self.value("opt-generations").await?;
+        let de_shown = self
+            .browser
+            .js(
+                "read #opt-de-fields",
+                "return !document.getElementById('opt-de-fields').hidden;",
+                vec![],
+            )
+            .await?;
+        say(&format!(
+            "e2e:       after the reload: algorithm {algorithm}, generations {generations}"
+        ));
+        let mut problems = Vec::new();
+        if algorithm != "de" {
+            problems.push(format!("opt-algorithm is {algorithm:?}, expected \"de\""));
+        }
+        if generations != "321" {
+            problems.push(format!(
+                "opt-generations is {generations:?}, expected \"321\""
+            ));
+        }
+        if de_shown != json!(true) {
+            problems.push("the DE fields are hidden after the reload".into());
         }
         join(problems)
     }
