@@ -117,7 +117,7 @@ impl Run<'_> {
             bars,
         )
         .await;
-        self.shot("02-bars").await;
+        self.shot("06-bars").await;
         let optimizer = self.optimizer_settings_kept().await;
         self.record("the optimize panel's settings survive a reload", optimizer)
             .await;
