@@ -7,7 +7,7 @@
 //! pointer moves and `change` when it is released, exactly as a slider drag does. The app's
 //! handler then validates, updates the number box, every view, the link and localStorage.
 //!
-//! The app calls [`show`] whenever the coefficients may have changed (sliders, number boxes,
+//! The app calls `show` whenever the coefficients may have changed (sliders, number boxes,
 //! presets, the profile drag, gauge fits, "use this design", imports); the chart keeps its y
 //! axis while a bar is dragged, so the value under the pointer does not jump, and picks a new
 //! range on release. A profile that is not a Fourier series draws no bars, only a caption.
