@@ -230,7 +230,7 @@ pub fn draw_xy<DB: DrawingBackend>(
         .y_labels(6)
         .draw()
         .map_err(err)?;
-    let mut labelled = false;
+    let mut legend: Vec<(&str, RGBColor, Stroke)> = Vec::new();
     for s in &chart.series {
         let color = s.color;
         // Split at non-finite values so that gaps stay gaps.
@@ -252,7 +252,7 @@ pub fn draw_xy<DB: DrawingBackend>(
                 Stroke::Points(_) => seg,
                 _ => decimate(seg, x_range, plot_w as usize),
             };
-            let annotated = match s.stroke {
+            match s.stroke {
                 Stroke::Solid(wd) => ctx
                     .draw_series(LineSeries::new(seg, color.stroke_width(wd)))
                     .map_err(err)?,
@@ -267,20 +267,7 @@ pub fn draw_xy<DB: DrawingBackend>(
                     .map_err(err)?,
             };
             if k == 0 && !s.label.is_empty() {
-                labelled = true;
-                let stroke = s.stroke;
-                annotated
-                    .label(&s.label)
-                    .legend(move |(x, y)| match stroke {
-                        Stroke::Points(r) => {
-                            Circle::new((x + 9, y), r.max(3), color.filled()).into_dyn()
-                        }
-                        Stroke::Solid(wd) | Stroke::Dashed(wd) => PathElement::new(
-                            vec![(x, y), (x + 18, y)],
-                            color.stroke_width(wd.max(2)),
-                        )
-                        .into_dyn(),
-                    });
+                legend.push((&s.label, color, s.stroke));
             }
         }
     }
@@ -315,14 +302,8 @@ pub fn draw_xy<DB: DrawingBackend>(
         ))
         .map_err(err)?;
     }
-    if labelled {
-        ctx.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(0xbb, 0xbb, 0xbb))
-            .label_font((FONT, fs - 1))
-            .draw()
-            .map_err(err)?;
+    if !legend.is_empty() {
+        draw_legend(&ctx.plotting_area().strip_coord_spec(), &legend, fs - 1)?;
     }
     let (px, py) = ctx.plotting_area().get_pixel_range();
     area.present().map_err(err)?;
@@ -332,6 +313,55 @@ pub fn draw_xy<DB: DrawingBackend>(
         x: x_range,
         y: y_range,
     })
+}
+
+/// The legend box at the upper left of the plotting area, laid out as plotters' own series
+/// labels are (30 px of sample, 10 px margins, lines 1.25 font sizes apart), but measured
+/// through the backend: plotters' series labels measure text through its font, which in the
+/// browser adds a `<span>` to the page and forces a layout of the whole document per label.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(&str, RGBColor, Stroke)],
+    font_px: u32,
+) -> Result<(), ChartError> {
+    const SAMPLE: i32 = 30;
+    const MARGIN: i32 = 10;
+    const AT: (i32, i32) = (5, 5);
+    let style: TextStyle = (FONT, font_px).into_font().into();
+    let mut lines = Vec::with_capacity(entries.len());
+    let (mut w, mut h) = (0i32, 0i32);
+    for (i, (label, _, _)) in entries.iter().enumerate() {
+        let (dx, dy) = area.estimate_text_size(label, &style).map_err(err)?;
+        let y = (i as f64 * f64::from(font_px) * 1.25).round() as i32;
+        w = w.max(dx as i32);
+        h = h.max(y + dy as i32);
+        lines.push((y, dy as i32));
+    }
+    let (w, h) = (w + SAMPLE + 2 * MARGIN, h + 2 * MARGIN);
+    let corners = [AT, (AT.0 + w, AT.1 + h)];
+    area.draw(&Rectangle::new(corners, WHITE.mix(0.85).filled()))
+        .map_err(err)?;
+    area.draw(&Rectangle::new(corners, RGBColor(0xbb, 0xbb, 0xbb)))
+        .map_err(err)?;
+    for ((label, color, stroke), (y, dy)) in entries.iter().zip(lines) {
+        let top = AT.1 + MARGIN + y;
+        area.draw(&Text::new(
+            label.to_string(),
+            (AT.0 + SAMPLE + MARGIN, top),
+            style.clone(),
+        ))
+        .map_err(err)?;
+        let (x, y) = (AT.0 + MARGIN, top + dy / 2);
+        match *stroke {
+            Stroke::Points(r) => area.draw(&Circle::new((x + 9, y), r.max(3), color.filled())),
+            Stroke::Solid(wd) | Stroke::Dashed(wd) => area.draw(&PathElement::new(
+                vec![(x, y), (x + 18, y)],
+                color.stroke_width(wd.max(2)),
+            )),
+        }
+        .map_err(err)?;
+    }
+    Ok(())
 }
 
 /// Thins a line to what `columns` pixel columns can show: in each column the first, the

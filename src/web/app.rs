@@ -5,13 +5,13 @@ use std::cell::RefCell;
 use std::fmt::Write as _;
 
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{
     Element, HtmlCanvasElement, HtmlInputElement, HtmlSelectElement, HtmlTextAreaElement,
 };
 
+use super::canvas::FastCanvas;
 use super::dom::{self, by_id, set_hidden, set_input, set_text};
 use super::state::{Design, TireFilter, STORAGE_KEY};
 use crate::chart::{self, Figure, History, PlotFrame, ProfileOverlays, SideGeometry, SweepLine};
@@ -75,6 +75,8 @@ struct App {
     flights: Option<[Flights; 2]>,
     /// ISO 2631 comfort of the watched crossings.
     comforts: Option<[ComfortReport; 2]>,
+    /// The comfort table as last put into the page.
+    comfort_html: String,
     /// A slider is being dragged (input events before its change event).
     slider_drag: bool,
     gauge: Option<GaugeFit>,
@@ -102,6 +104,9 @@ thread_local! {
     static APP: RefCell<Option<App>> = const { RefCell::new(None) };
     static FRAME_CB: Callback<f64> = const { RefCell::new(None) };
     static PERSIST_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
+    /// Displayed widths of the view canvases by id (see [`client_width`]).
+    static CANVAS_WIDTHS: RefCell<std::collections::HashMap<String, i32>> =
+        RefCell::new(std::collections::HashMap::new());
 }
 
 /// Runs `f` on the app if it is mounted and not busy (never re-entrant).
@@ -115,7 +120,10 @@ fn with_app<R>(f: impl FnOnce(&mut App) -> R) -> Option<R> {
 fn message(text: &str) {
     set_text("message", text);
     if let Some(e) = by_id::<Element>("message") {
-        let _ = e.set_attribute("class", if text.is_empty() { "" } else { "shown" });
+        let class = if text.is_empty() { "" } else { "shown" };
+        if e.get_attribute("class").as_deref() != Some(class) {
+            let _ = e.set_attribute("class", class);
+        }
     }
 }
 
@@ -143,6 +151,7 @@ pub fn mount() -> Result<(), JsValue> {
     });
     build_static_controls();
     wire();
+    observe_canvas_sizes()?;
     with_app(|app| {
         app.rebuild_sliders();
         app.sync_controls();
@@ -535,10 +544,65 @@ fn request_frame() {
     });
 }
 
+/// The canvases of the page's views, whose displayed widths [`client_width`] keeps.
+const CANVASES: [&str; 5] = [
+    "profile-chart",
+    "sweep-chart",
+    "animation",
+    "history-chart",
+    "gauge-residuals",
+];
+
+/// The displayed width of a canvas (`clientWidth`, px), read once and then kept until the
+/// ResizeObserver of [`observe_canvas_sizes`] reports a change: a frame has changed the DOM by
+/// the time it draws, so reading `clientWidth` there forces a layout of the page each time.
+fn client_width(c: &HtmlCanvasElement) -> i32 {
+    let id = c.id();
+    if let Some(w) = CANVAS_WIDTHS.with(|m| m.borrow().get(&id).copied()) {
+        return w;
+    }
+    let w = c.client_width();
+    CANVAS_WIDTHS.with(|m| m.borrow_mut().insert(id, w));
+    w
+}
+
+/// Watches the view canvases: when one's displayed width changes (window resized, a hidden
+/// section shown), its kept width is updated and every view is drawn again.
+fn observe_canvas_sizes() -> Result<(), JsValue> {
+    let cb = Closure::<dyn FnMut(js_sys::Array)>::new(|entries: js_sys::Array| {
+        let mut changed = false;
+        for entry in entries.iter() {
+            let Ok(entry) = entry.dyn_into::<web_sys::ResizeObserverEntry>() else {
+                continue;
+            };
+            let Ok(c) = entry.target().dyn_into::<HtmlCanvasElement>() else {
+                continue;
+            };
+            // The observer runs after layout, so this read is free.
+            let w = c.client_width();
+            let old = CANVAS_WIDTHS.with(|m| m.borrow_mut().insert(c.id(), w));
+            changed |= old.is_some_and(|old| old != w);
+        }
+        if changed {
+            with_app(|app| app.changed());
+        }
+    });
+    let observer = web_sys::ResizeObserver::new(cb.as_ref().unchecked_ref())?;
+    for id in CANVASES {
+        if let Some(c) = by_id::<Element>(id) {
+            observer.observe(&c);
+        }
+    }
+    // Both live as long as the page.
+    cb.forget();
+    std::mem::forget(observer);
+    Ok(())
+}
+
 /// A canvas sized to its displayed width (height from `aspect`, at least `min_h`), or None.
 fn canvas(id: &str, aspect: f64, min_h: u32) -> Option<HtmlCanvasElement> {
     let c = by_id::<HtmlCanvasElement>(id)?;
-    let w = c.client_width();
+    let w = client_width(&c);
     if w > 0 {
         let w = w as u32;
         let h = ((f64::from(w) * aspect) as u32).max(min_h);
@@ -554,9 +618,9 @@ fn canvas(id: &str, aspect: f64, min_h: u32) -> Option<HtmlCanvasElement> {
 
 fn draw_on<T>(
     c: &HtmlCanvasElement,
-    f: impl FnOnce(&DrawingArea<CanvasBackend, plotters::coord::Shift>) -> Result<T, chart::ChartError>,
+    f: impl FnOnce(&DrawingArea<FastCanvas, plotters::coord::Shift>) -> Result<T, chart::ChartError>,
 ) -> Result<T, String> {
-    let backend = CanvasBackend::with_canvas_object(c.clone()).ok_or("canvas has no 2D context")?;
+    let backend = FastCanvas::new(c.clone()).ok_or("canvas has no 2D context")?;
     let area = backend.into_drawing_area();
     f(&area).map_err(|e| e.to_string())
 }
@@ -626,6 +690,7 @@ impl App {
             grid_note: String::new(),
             flights: None,
             comforts: None,
+            comfort_html: String::new(),
             slider_drag: false,
             gauge: None,
             profile_frame: None,
@@ -1265,7 +1330,7 @@ impl App {
 
     /// The ISO 2631 comfort table beside the peak seat acceleration, and the flights of the
     /// unilateral tires.
-    fn draw_comfort(&self) {
+    fn draw_comfort(&mut self) {
         let (Some(cf), Some(cr)) = (&self.comforts, &self.crossings) else {
             return;
         };
@@ -1351,8 +1416,12 @@ impl App {
             );
         }
         html.push_str("</p>");
-        if let Some(e) = by_id::<Element>("comfort") {
-            e.set_inner_html(&html);
+        // The same table again is not rebuilt (new nodes would be styled and laid out anew).
+        if html != self.comfort_html {
+            if let Some(e) = by_id::<Element>("comfort") {
+                e.set_inner_html(&html);
+            }
+            self.comfort_html = html;
         }
         let flights = match &self.flights {
             None => String::new(),
@@ -1391,7 +1460,7 @@ impl App {
         set_hidden("flight-report", flights.is_empty());
     }
 
-    fn draw_numbers(&self) {
+    fn draw_numbers(&mut self) {
         self.draw_comfort();
         let st = self.design.profile.stats();
         set_text("stat-height", &format!("{:.1} cm", 100.0 * st.height_m));
@@ -1638,7 +1707,7 @@ impl App {
         if let Some(c) = canvas("history-chart", 0.62, 480) {
             let wide = c.width() >= 700;
             // Narrow screens stack the six panels: give each a readable height.
-            if !wide && c.client_width() > 0 && c.height() != 6 * 210 {
+            if !wide && client_width(&c) > 0 && c.height() != 6 * 210 {
                 c.set_height(6 * 210);
             }
             let r = draw_on(&c, |area| {

@@ -23,14 +23,19 @@ pub fn by_id<T: JsCast>(id: &str) -> Option<T> {
 /// Sets the text of an element.
 pub fn set_text(id: &str, text: &str) {
     if let Some(e) = by_id::<Element>(id) {
-        e.set_text_content(Some(text));
+        // Unchanged text is left alone: replacing it would still invalidate the layout.
+        if e.text_content().as_deref() != Some(text) {
+            e.set_text_content(Some(text));
+        }
     }
 }
 
 /// Shows or hides an element.
 pub fn set_hidden(id: &str, hidden: bool) {
     if let Some(e) = by_id::<HtmlElement>(id) {
-        e.set_hidden(hidden);
+        if e.hidden() != hidden {
+            e.set_hidden(hidden);
+        }
     }
 }
 

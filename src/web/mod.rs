@@ -11,6 +11,7 @@
 //! frame, convergence chart).
 
 mod app;
+mod canvas;
 mod dom;
 pub mod optimize;
 pub mod state;

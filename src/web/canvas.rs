@@ -1,0 +1,464 @@
+//! A canvas [`DrawingBackend`] for the page's charts that does the same drawing as
+//! `plotters_canvas::CanvasBackend` with far less work per frame:
+//!
+//! - **Text is measured without layout.** plotters' wasm font measures each string by adding a
+//!   `<span>` to the page and reading its `offsetWidth`/`offsetHeight`, which forces a layout of
+//!   the whole document every time (a quarter of the page's frame, measured). Here the width
+//!   comes from the canvas's `measureText` and the height from one such span per font (it does
+//!   not depend on the text), and both are remembered across frames.
+//! - **No redundant state.** Stroke and fill colours, line width, font, alignment and baseline
+//!   are set only when they change (each set is a string built in wasm and parsed by the
+//!   browser).
+//! - **One stroke per run of lines.** Consecutive opaque lines and paths of one style (grid
+//!   lines, the dashes of a dashed series) go into one canvas path, stroked once when the style
+//!   changes or anything else is drawn, so the z-order is kept.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+
+use plotters::prelude::*;
+use plotters_backend::text_anchor::{HPos, VPos};
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontTransform,
+};
+use wasm_bindgen::{JsCast, JsValue};
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlElement};
+
+/// Remembered text sizes: (CSS font, text) → (width, height) px. Cleared when it grows past
+/// [`TEXT_CACHE_MAX`] entries (tick labels of changing ranges keep adding new strings).
+type TextCache = HashMap<(String, String), (u32, u32)>;
+const TEXT_CACHE_MAX: usize = 4096;
+
+thread_local! {
+    static TEXT_SIZES: RefCell<TextCache> = RefCell::new(HashMap::new());
+    /// Line height of each CSS font, px, as plotters' own measurement gives it.
+    static FONT_HEIGHTS: RefCell<HashMap<String, u32>> = RefCell::new(HashMap::new());
+}
+
+/// A drawing failed in the browser.
+#[derive(Debug)]
+pub struct CanvasError(String);
+
+impl std::fmt::Display for CanvasError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "canvas: {}", self.0)
+    }
+}
+
+impl std::error::Error for CanvasError {}
+
+fn js_err(e: JsValue) -> DrawingErrorKind<CanvasError> {
+    DrawingErrorKind::DrawingError(CanvasError(
+        e.as_string().unwrap_or_else(|| format!("{e:?}")),
+    ))
+}
+
+/// A colour as the canvas wants it, `rgba(r,g,b,a)`.
+fn css(c: BackendColor) -> String {
+    let (r, g, b) = c.rgb;
+    format!("rgba({r},{g},{b},{})", c.alpha)
+}
+
+/// The CSS font of a text style (the same string plotters-canvas sets).
+fn font_of<S: BackendTextStyle>(style: &S) -> String {
+    format!(
+        "{} {}px {}",
+        style.style().as_str(),
+        style.size(),
+        style.family().as_str()
+    )
+}
+
+/// The line height of `font` (whose parts are `style`), px: what plotters' wasm font would
+/// measure, read once per font from a span outside the view.
+fn font_height<S: BackendTextStyle>(font: &str, style: &S) -> u32 {
+    if let Some(h) = FONT_HEIGHTS.with(|m| m.borrow().get(font).copied()) {
+        return h;
+    }
+    let measured = (|| {
+        let doc = web_sys::window()?.document()?;
+        let body = doc.body()?;
+        let span = doc.create_element("span").ok()?;
+        span.set_text_content(Some("Xg"));
+        span.set_attribute(
+            "style",
+            &format!(
+                "display: inline-block; font-family:{}; font-style:{}; font-size: {}px; position: fixed; top: 100%",
+                style.family().as_str(),
+                style.style().as_str(),
+                style.size()
+            ),
+        )
+        .ok()?;
+        body.append_child(&span).ok()?;
+        let h = span.dyn_ref::<HtmlElement>().map(|e| e.offset_height());
+        span.remove();
+        h.map(|h| h.max(0) as u32)
+    })();
+    let h = measured.unwrap_or_else(|| (style.size() * 1.15).round() as u32);
+    FONT_HEIGHTS.with(|m| m.borrow_mut().insert(font.to_string(), h));
+    h
+}
+
+/// The canvas state this backend has set (None: unknown, set it before use).
+#[derive(Default)]
+struct State {
+    stroke: Option<String>,
+    line_width: Option<u32>,
+    fill: Option<String>,
+    font: Option<String>,
+    align: Option<&'static str>,
+    baseline: Option<&'static str>,
+}
+
+/// The page's canvas backend (see the module docs).
+pub struct FastCanvas {
+    canvas: HtmlCanvasElement,
+    ctx: CanvasRenderingContext2d,
+    state: State,
+    /// Style (CSS colour, width) of the path being collected, if one is open.
+    open: Option<(String, u32)>,
+}
+
+impl FastCanvas {
+    /// The backend of `canvas`, or None when it has no 2D context.
+    pub fn new(canvas: HtmlCanvasElement) -> Option<FastCanvas> {
+        let ctx = canvas
+            .get_context("2d")
+            .ok()??
+            .dyn_into::<CanvasRenderingContext2d>()
+            .ok()?;
+        Some(FastCanvas {
+            canvas,
+            ctx,
+            state: State::default(),
+            open: None,
+        })
+    }
+
+    fn set_stroke(&mut self, color: &str, width: u32) {
+        if self.state.stroke.as_deref() != Some(color) {
+            self.ctx.set_stroke_style_str(color);
+            self.state.stroke = Some(color.to_string());
+        }
+        if self.state.line_width != Some(width) {
+            self.ctx.set_line_width(f64::from(width));
+            self.state.line_width = Some(width);
+        }
+    }
+
+    fn set_fill(&mut self, color: &str) {
+        if self.state.fill.as_deref() != Some(color) {
+            self.ctx.set_fill_style_str(color);
+            self.state.fill = Some(color.to_string());
+        }
+    }
+
+    /// Strokes the collected path, if any.
+    fn flush(&mut self) {
+        if self.open.take().is_some() {
+            self.ctx.stroke();
+        }
+    }
+
+    /// Opens (or continues) a collected path of this style; false: draw it on its own.
+    fn join(&mut self, color: BackendColor, width: u32) -> bool {
+        if color.alpha < 1.0 {
+            // Overlaps of translucent strokes in one path would not blend as before.
+            self.flush();
+            return false;
+        }
+        let c = css(color);
+        if self
+            .open
+            .as_ref()
+            .is_some_and(|(oc, ow)| *oc == c && *ow == width)
+        {
+            return true;
+        }
+        self.flush();
+        self.set_stroke(&c, width);
+        self.ctx.begin_path();
+        self.open = Some((c, width));
+        true
+    }
+}
+
+impl Drop for FastCanvas {
+    fn drop(&mut self) {
+        self.flush();
+    }
+}
+
+impl DrawingBackend for FastCanvas {
+    type ErrorType = CanvasError;
+
+    fn get_size(&self) -> (u32, u32) {
+        (self.canvas.width(), self.canvas.height())
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<CanvasError>> {
+        Ok(())
+    }
+
+    fn present(&mut self) -> Result<(), DrawingErrorKind<CanvasError>> {
+        self.flush();
+        Ok(())
+    }
+
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.flush();
+        self.set_fill(&css(color));
+        self.ctx
+            .fill_rect(f64::from(point.0), f64::from(point.1), 1.0, 1.0);
+        Ok(())
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        // Horizontal and vertical lines on the half pixel, as plotters-canvas does (crisp).
+        let (mut a, mut b) = (
+            (f64::from(from.0), f64::from(from.1)),
+            (f64::from(to.0), f64::from(to.1)),
+        );
+        if from.0 == to.0 {
+            a.0 -= 0.5;
+            b.0 -= 0.5;
+        }
+        if from.1 == to.1 {
+            a.1 -= 0.5;
+            b.1 -= 0.5;
+        }
+        let width = style.stroke_width();
+        let joined = self.join(color, width);
+        if !joined {
+            self.set_stroke(&css(color), width);
+            self.ctx.begin_path();
+        }
+        self.ctx.move_to(a.0, a.1);
+        self.ctx.line_to(b.0, b.1);
+        if !joined {
+            self.ctx.stroke();
+        }
+        Ok(())
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.flush();
+        let (x, y) = (f64::from(upper_left.0), f64::from(upper_left.1));
+        let (w, h) = (
+            f64::from(bottom_right.0 - upper_left.0),
+            f64::from(bottom_right.1 - upper_left.1),
+        );
+        if fill {
+            self.set_fill(&css(color));
+            self.ctx.fill_rect(x, y, w, h);
+        } else {
+            self.set_stroke(&css(color), style.stroke_width());
+            self.ctx.stroke_rect(x, y, w, h);
+        }
+        Ok(())
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let mut path = path.into_iter();
+        let Some(start) = path.next() else {
+            return Ok(());
+        };
+        let width = style.stroke_width();
+        let joined = self.join(color, width);
+        if !joined {
+            self.set_stroke(&css(color), width);
+            self.ctx.begin_path();
+        }
+        self.ctx.move_to(f64::from(start.0), f64::from(start.1));
+        for p in path {
+            self.ctx.line_to(f64::from(p.0), f64::from(p.1));
+        }
+        if !joined {
+            self.ctx.stroke();
+        }
+        Ok(())
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.flush();
+        let mut vert = vert.into_iter();
+        self.ctx.begin_path();
+        if let Some(start) = vert.next() {
+            self.set_fill(&css(color));
+            self.ctx.move_to(f64::from(start.0), f64::from(start.1));
+            for p in vert {
+                self.ctx.line_to(f64::from(p.0), f64::from(p.1));
+            }
+            self.ctx.close_path();
+        }
+        self.ctx.fill();
+        Ok(())
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.flush();
+        if fill {
+            self.set_fill(&css(color));
+        } else {
+            self.set_stroke(&css(color), style.stroke_width());
+        }
+        self.ctx.begin_path();
+        self.ctx
+            .arc(
+                f64::from(center.0),
+                f64::from(center.1),
+                f64::from(radius),
+                0.0,
+                std::f64::consts::TAU,
+            )
+            .map_err(js_err)?;
+        if fill {
+            self.ctx.fill();
+        } else {
+            self.ctx.stroke();
+        }
+        Ok(())
+    }
+
+    fn estimate_text_size<S: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &S,
+    ) -> Result<(u32, u32), DrawingErrorKind<CanvasError>> {
+        let font = font_of(style);
+        let key = (font, text.to_string());
+        if let Some(size) = TEXT_SIZES.with(|m| m.borrow().get(&key).copied()) {
+            return Ok(size);
+        }
+        let height = font_height(&key.0, style);
+        // measureText needs the font set; this changes only the font, which draw_text sets
+        // again when it differs (State::font is left as it was, so set it back).
+        self.ctx.set_font(&key.0);
+        let width = self.ctx.measure_text(text).map_err(js_err)?.width();
+        if let Some(f) = &self.state.font {
+            if *f != key.0 {
+                self.ctx.set_font(f);
+            }
+        }
+        let size = (width.round().max(0.0) as u32, height);
+        TEXT_SIZES.with(|m| {
+            let mut m = m.borrow_mut();
+            if m.len() >= TEXT_CACHE_MAX {
+                m.clear();
+            }
+            m.insert(key, size);
+        });
+        Ok(size)
+    }
+
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.flush();
+        let baseline = match style.anchor().v_pos {
+            VPos::Top => "top",
+            VPos::Center => "middle",
+            VPos::Bottom => "bottom",
+        };
+        if self.state.baseline != Some(baseline) {
+            self.ctx.set_text_baseline(baseline);
+            self.state.baseline = Some(baseline);
+        }
+        let align = match style.anchor().h_pos {
+            HPos::Left => "start",
+            HPos::Right => "end",
+            HPos::Center => "center",
+        };
+        if self.state.align != Some(align) {
+            self.ctx.set_text_align(align);
+            self.state.align = Some(align);
+        }
+        self.set_fill(&css(color));
+        let font = font_of(style);
+        if self.state.font.as_deref() != Some(font.as_str()) {
+            self.ctx.set_font(&font);
+            self.state.font = Some(font);
+        }
+        let degree: f64 = match style.transform() {
+            FontTransform::None => 0.0,
+            FontTransform::Rotate90 => 90.0,
+            FontTransform::Rotate180 => 180.0,
+            FontTransform::Rotate270 => 270.0,
+        };
+        if degree == 0.0 {
+            self.ctx
+                .fill_text(text, f64::from(pos.0), f64::from(pos.1))
+                .map_err(js_err)?;
+        } else {
+            // The styles are set before save(), so restore() leaves them as State says.
+            self.ctx.save();
+            self.ctx
+                .translate(f64::from(pos.0), f64::from(pos.1))
+                .map_err(js_err)?;
+            self.ctx.rotate(degree.to_radians()).map_err(js_err)?;
+            self.ctx.fill_text(text, 0.0, 0.0).map_err(js_err)?;
+            self.ctx.restore();
+        }
+        Ok(())
+    }
+}
