@@ -2,7 +2,9 @@
 //!
 //! - Latency from an `input` event on `a1` until every view is repainted, p50/p95 over a
 //!   scripted drag of a1 ([`STEPS`] steps). With the page's bench hook (`window.humpBench`)
-//!   the page measures itself and its figures are printed; either way the drag is also timed
+//!   the page measures itself and its figures are printed, twice: as the page runs (views far
+//!   from the viewport are left out until they come near; the hook says which and how often),
+//!   and with every view simulated and drawn each frame. Either way the drag is also timed
 //!   from the driver: each step measured in the page with `performance.now()` from just before
 //!   dispatching the event until the second `requestAnimationFrame` callback after it (the
 //!   frame that shows the result has been produced), from a1's minimum to its maximum. The
@@ -123,6 +125,23 @@ async fn drag(browser: &Browser) -> Step {
         }
         let result = result.get("ok").cloned().unwrap_or(Value::Null);
         report_hook(&result);
+        println!(
+            "input -> all views repainted, every view simulated and drawn each frame: \
+             window.humpBench({STEPS}, true)"
+        );
+        let result = browser
+            .js_async(
+                "window.humpBench (all views)",
+                "const [steps, done] = arguments;\
+                 Promise.resolve(window.humpBench(steps, true))\
+                   .then(r => done({ ok: r }), e => done({ error: String(e) }));",
+                vec![json!(STEPS)],
+            )
+            .await?;
+        if let Some(error) = result.get("error") {
+            return Err(format!("window.humpBench(.., true) failed: {error}"));
+        }
+        report_hook(&result.get("ok").cloned().unwrap_or(Value::Null));
     } else {
         println!("input -> all views repainted: the page has no window.humpBench");
     }

@@ -90,6 +90,26 @@ struct App {
     // Frame scheduling.
     frame_pending: bool,
     needs_compute: bool,
+    /// Near views are to be drawn from the current results (one came near while stale).
+    needs_draw: bool,
+    /// A frame's worth of compute and draw has run since the last frame callback (an input
+    /// handled at once, or the frame callback itself): further inputs wait for the next frame.
+    computed_since_frame: bool,
+    /// Per [`View`]: near the viewport (drawn each frame), and not drawn since its data changed.
+    near: [bool; 4],
+    stale: [bool; 4],
+    /// The comfort table (a view of the crossings) is near the viewport.
+    comfort_near: bool,
+    /// The crossings were not simulated for the current design (their views were all far).
+    crossings_stale: bool,
+    /// A view of the crossings came near while they were stale.
+    needs_crossings: bool,
+    /// Crossing simulations skipped because their views were far (the benchmark says).
+    crossings_skipped: u32,
+    /// Per [`View`]: draws skipped because it was far from the viewport (the benchmark says).
+    skipped: [u32; 4],
+    /// The benchmark asked for every view to be drawn, near or not.
+    bench_all_views: bool,
     refs_stale: bool,
     compute_ms: Vec<f64>,
     /// Milliseconds of each part of the recent frames, by name (the benchmark's breakdown).
@@ -152,6 +172,7 @@ pub fn mount() -> Result<(), JsValue> {
     build_static_controls();
     wire();
     observe_canvas_sizes()?;
+    observe_views()?;
     with_app(|app| {
         app.rebuild_sliders();
         app.sync_controls();
@@ -398,6 +419,7 @@ fn wire() {
     });
     dom::listen_id("export-history", "click", |_| {
         with_app(|app| {
+            app.refresh_crossings();
             report(dom::download_text(
                 "hump-crossing.csv",
                 "text/csv",
@@ -412,6 +434,10 @@ fn wire() {
         ("png-history", "history-chart"),
     ] {
         dom::listen_id(button, "click", move |_| {
+            // A view far from the viewport may not show the latest results yet.
+            if let Some(v) = View::of_canvas(canvas) {
+                with_app(|app| app.draw_if_stale(v));
+            }
             if let Some(c) = by_id::<HtmlCanvasElement>(canvas) {
                 match c.to_data_url() {
                     Ok(url) => report(dom::download_url(&format!("hump-{canvas}.png"), &url)),
@@ -542,6 +568,87 @@ fn request_frame() {
             let _ = w.request_animation_frame(cb.as_ref().unchecked_ref());
         }
     });
+}
+
+/// The canvas views that are drawn only while near the viewport (see [`observe_views`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum View {
+    Profile = 0,
+    Sweep = 1,
+    Animation = 2,
+    Histories = 3,
+}
+
+impl View {
+    const ALL: [View; 4] = [View::Profile, View::Sweep, View::Animation, View::Histories];
+
+    fn canvas_id(self) -> &'static str {
+        match self {
+            View::Profile => "profile-chart",
+            View::Sweep => "sweep-chart",
+            View::Animation => "animation",
+            View::Histories => "history-chart",
+        }
+    }
+
+    fn of_canvas(id: &str) -> Option<View> {
+        View::ALL.into_iter().find(|v| v.canvas_id() == id)
+    }
+}
+
+/// How far outside the viewport a view counts as near (the IntersectionObserver's root
+/// margin): one viewport height above and below, so that a view scrolled towards is drawn
+/// before it shows.
+const NEAR_MARGIN: &str = "100% 0px 100% 0px";
+
+/// Watches the canvas views and the comfort table: a view far from the viewport (or hidden) is
+/// not drawn; when it comes near, it is drawn from the current results before it shows. The
+/// watched crossings are simulated only while one of their views (comfort table, side view,
+/// time histories) is near, and when one comes near.
+fn observe_views() -> Result<(), JsValue> {
+    let cb = Closure::<dyn FnMut(js_sys::Array)>::new(|entries: js_sys::Array| {
+        with_app(|app| {
+            for entry in entries.iter() {
+                let Ok(entry) = entry.dyn_into::<web_sys::IntersectionObserverEntry>() else {
+                    continue;
+                };
+                let id = entry.target().id();
+                if let Some(v) = View::of_canvas(&id) {
+                    app.near[v as usize] = entry.is_intersecting();
+                } else if id == "comfort" {
+                    app.comfort_near = entry.is_intersecting();
+                }
+            }
+            if app.crossings_stale && app.crossing_views_near() {
+                app.needs_crossings = true;
+                app.schedule();
+            }
+            if View::ALL
+                .iter()
+                .any(|v| app.near[*v as usize] && app.stale[*v as usize])
+            {
+                app.needs_draw = true;
+                app.schedule();
+            }
+        });
+    });
+    let init = web_sys::IntersectionObserverInit::new();
+    init.set_root_margin(NEAR_MARGIN);
+    let observer =
+        web_sys::IntersectionObserver::new_with_options(cb.as_ref().unchecked_ref(), &init)?;
+    for id in View::ALL
+        .map(View::canvas_id)
+        .into_iter()
+        .chain(["comfort"])
+    {
+        if let Some(e) = by_id::<Element>(id) {
+            observer.observe(&e);
+        }
+    }
+    // Both live as long as the page.
+    cb.forget();
+    std::mem::forget(observer);
+    Ok(())
 }
 
 /// The canvases of the page's views, whose displayed widths [`client_width`] keeps.
@@ -701,6 +808,17 @@ impl App {
             last_ts: None,
             frame_pending: false,
             needs_compute: true,
+            needs_draw: false,
+            computed_since_frame: false,
+            // Until the observer reports, every view counts as near.
+            near: [true; 4],
+            stale: [false; 4],
+            skipped: [0; 4],
+            comfort_near: true,
+            crossings_stale: false,
+            needs_crossings: false,
+            crossings_skipped: 0,
+            bench_all_views: false,
             refs_stale: true,
             compute_ms: Vec::new(),
             phases: Vec::new(),
@@ -744,6 +862,21 @@ impl App {
         self.schedule_persist();
     }
 
+    /// A slider or the profile drag changed the design: evaluate and repaint at once when this
+    /// frame has not done so yet (the result then shows in the frame being made, not the next
+    /// one), else in the next frame; either way at most one evaluation per frame.
+    fn changed_now(&mut self) {
+        if self.computed_since_frame {
+            self.changed();
+            return;
+        }
+        self.compute_and_draw();
+        self.computed_since_frame = true;
+        // The frame callback clears `computed_since_frame` (and runs a deferred change).
+        self.schedule();
+        self.schedule_persist();
+    }
+
     fn schedule(&mut self) {
         if !self.frame_pending {
             self.frame_pending = true;
@@ -753,8 +886,20 @@ impl App {
 
     fn on_frame(&mut self, ts: f64) {
         self.frame_pending = false;
+        let busy = std::mem::take(&mut self.computed_since_frame);
         if self.needs_compute {
-            self.compute_and_draw();
+            if busy {
+                // This frame already has its compute (an input handled at once): next frame.
+                self.schedule();
+            } else {
+                self.compute_and_draw();
+                self.computed_since_frame = true;
+                self.schedule();
+            }
+        } else if std::mem::take(&mut self.needs_crossings) {
+            self.refresh_crossings();
+        } else if std::mem::take(&mut self.needs_draw) {
+            self.draw_near();
         }
         if self.playing {
             let dt = self
@@ -962,7 +1107,7 @@ impl App {
             "preset-source",
             &matching.map_or(String::new(), |p| format!("Source: {}", p.source)),
         );
-        self.changed();
+        self.changed_now();
     }
 
     fn on_preset(&mut self) {
@@ -1045,7 +1190,7 @@ impl App {
         };
         self.sync_controls();
         self.needs_compute = true;
-        self.schedule();
+        self.changed_now();
     }
 
     // ---------- settings ----------
@@ -1243,7 +1388,38 @@ impl App {
             }
             self.record("reference sweeps", dom::now_ms() - t0);
         }
-        self.compute_crossings()
+        if self.crossing_views_near() || self.bench_all_views {
+            self.crossings_stale = false;
+            self.compute_crossings()
+        } else {
+            self.crossings_stale = true;
+            self.crossings_skipped += 1;
+            Ok(())
+        }
+    }
+
+    /// One of the views of the watched crossings is near the viewport.
+    fn crossing_views_near(&self) -> bool {
+        self.comfort_near
+            || self.near[View::Animation as usize]
+            || self.near[View::Histories as usize]
+    }
+
+    /// Simulates the watched crossings if they are stale and shows them (their views came
+    /// near, or an export needs them).
+    fn refresh_crossings(&mut self) {
+        if !self.crossings_stale {
+            return;
+        }
+        self.crossings_stale = false;
+        if let Err(e) = self.compute_crossings() {
+            message(&format!("Evaluation failed: {e}"));
+        }
+        for v in [View::Animation, View::Histories] {
+            self.stale[v as usize] = true;
+        }
+        self.draw_near();
+        self.draw_comfort();
     }
 
     /// The watched crossings at the chosen speed, with the chosen contact and road, their
@@ -1313,18 +1489,60 @@ impl App {
         Ok(())
     }
 
+    /// Shows new results: the numbers, and every canvas view near the viewport; the others are
+    /// left stale and drawn when they come near ([`observe_views`]).
     fn draw_all(&mut self) {
-        let mut errors = Vec::new();
-        if let Err(e) = self.timed("draw profile", |app| app.draw_profile()) {
-            errors.push(e);
-        }
-        if let Err(e) = self.timed("draw sweep", |app| app.draw_sweep()) {
-            errors.push(e);
-        }
+        self.stale = [true; 4];
+        self.draw_near();
         self.timed("numbers", |app| app.draw_numbers());
-        self.draw_crossing_timed();
+    }
+
+    /// Draws the stale views that are near the viewport, counts the others as skipped.
+    fn draw_near(&mut self) {
+        let mut errors = Vec::new();
+        for v in View::ALL {
+            if !self.stale[v as usize] {
+                continue;
+            }
+            if !self.near[v as usize] && !self.bench_all_views {
+                self.skipped[v as usize] += 1;
+                continue;
+            }
+            if let Err(e) = self.draw_view(v) {
+                errors.push(e);
+            }
+        }
         if !errors.is_empty() {
             message(&errors.join("; "));
+        }
+    }
+
+    /// Draws one view now (timed for the benchmark's breakdown).
+    fn draw_view(&mut self, v: View) -> Result<(), String> {
+        self.stale[v as usize] = false;
+        match v {
+            View::Profile => self.timed("draw profile", |app| app.draw_profile()),
+            View::Sweep => self.timed("draw sweep", |app| app.draw_sweep()),
+            View::Animation => {
+                self.timed("draw animation", |app| app.draw_animation());
+                Ok(())
+            }
+            View::Histories => {
+                self.timed("draw histories", |app| app.draw_histories());
+                Ok(())
+            }
+        }
+    }
+
+    /// Draws `v` if it is stale (a PNG export reads the canvas).
+    fn draw_if_stale(&mut self, v: View) {
+        if matches!(v, View::Animation | View::Histories) {
+            self.refresh_crossings();
+        }
+        if self.stale[v as usize] {
+            if let Err(e) = self.draw_view(v) {
+                message(&e);
+            }
         }
     }
 
@@ -1640,14 +1858,12 @@ impl App {
     }
 
     /// The side view and the time histories, timed separately.
-    fn draw_crossing_timed(&mut self) {
-        self.timed("draw animation", |app| app.draw_animation());
-        self.timed("draw histories", |app| app.draw_histories());
-    }
-
-    fn draw_crossing(&self) {
-        self.draw_animation();
-        self.draw_histories();
+    /// The crossing's views at a new time (playback, scrubbing); far ones wait until near.
+    fn draw_crossing(&mut self) {
+        for v in [View::Animation, View::Histories] {
+            self.stale[v as usize] = true;
+        }
+        self.draw_near();
     }
 
     fn draw_animation(&self) {
@@ -2147,8 +2363,39 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[i.min(sorted.len() - 1)]
 }
 
-/// The promise behind `humpBench(steps)`.
-pub fn bench_promise(steps: u32) -> js_sys::Promise {
+/// Resolves in the first task after the current one: inside a frame callback, after that
+/// frame's style, layout, paint and commit (a message to oneself is a task, queued behind them).
+async fn after_rendering() -> Result<(), JsValue> {
+    let channel = web_sys::MessageChannel::new()?;
+    let arrived = js_sys::Promise::new(&mut |resolve, _| {
+        channel.port1().set_onmessage(Some(&resolve));
+    });
+    channel.port2().post_message(&JsValue::NULL)?;
+    wasm_bindgen_futures::JsFuture::from(arrived).await?;
+    // Held until here so that the ports live until the message has arrived.
+    drop(channel);
+    Ok(())
+}
+
+/// The promise behind `humpBench(steps)`: `steps` scripted `input` events on `a1`, one per
+/// frame, each dispatched from a frame callback (as a real drag's events arrive once per
+/// frame). Per step three times from just before the event:
+///
+/// - `p50_ms`/`p95_ms`/`max_ms`: until every view near the viewport has been repainted with
+///   the new value *and* the browser has rendered the frame that shows it (style, layout,
+///   paint, commit): the first task after that frame;
+/// - `drawn_p50_ms`/`drawn_p95_ms`: until the page has drawn every near view (its own work);
+/// - `next_frame_p50_ms`/`next_frame_p95_ms`: until the next animation frame callback after the
+///   event, the measure used before; it cannot be shorter than one frame interval (16.7 ms at
+///   60 Hz) however little the page does, as the event is dispatched in a frame callback.
+///
+/// `offscreen_skipped` counts, per canvas view, the repaints left out because the view was far
+/// from the viewport (more than a viewport height away, or hidden); such a view is drawn when it
+/// comes near. `near_views` lists the views drawn; `crossings_skipped` counts the evaluations
+/// that left out the watched crossings because none of their views (comfort table, side view,
+/// time histories) was near. With `all_views` every view counts as near for the run: the work
+/// of a page that simulates and draws everything each frame.
+pub fn bench_promise(steps: u32, all_views: bool) -> js_sys::Promise {
     wasm_bindgen_futures::future_to_promise(async move {
         let slider = by_id::<HtmlInputElement>("a1").ok_or("no slider a1 on this page")?;
         let original = slider.value();
@@ -2156,8 +2403,13 @@ pub fn bench_promise(steps: u32) -> js_sys::Promise {
         with_app(|app| {
             app.compute_ms.clear();
             app.phases.clear();
+            app.skipped = [0; 4];
+            app.crossings_skipped = 0;
+            app.bench_all_views = all_views;
         });
         let mut times = Vec::with_capacity(steps as usize);
+        let mut drawn = Vec::with_capacity(steps as usize);
+        let mut next_frame_times = Vec::with_capacity(steps as usize);
         wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
         for i in 0..steps.max(1) {
             let phase = f64::from(i) / f64::from(steps.max(1));
@@ -2171,10 +2423,17 @@ pub fn bench_promise(steps: u32) -> js_sys::Promise {
                 init
             })?;
             slider.dispatch_event(&ev)?;
-            // The app's frame callback was requested by the input handler, so it runs before
-            // this one in the same frame.
-            wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
+            // Handled at once, or (when this frame has already computed) in the next frame.
+            let mut frames = 0;
+            while with_app(|app| app.needs_compute).unwrap_or(false) && frames < 10 {
+                wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
+                frames += 1;
+            }
+            drawn.push(dom::now_ms() - t0);
+            after_rendering().await?;
             times.push(dom::now_ms() - t0);
+            wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
+            next_frame_times.push(dom::now_ms() - t0);
         }
         slider.set_value(&original);
         let ev = web_sys::Event::new_with_event_init_dict("input", &{
@@ -2183,9 +2442,12 @@ pub fn bench_promise(steps: u32) -> js_sys::Promise {
             init
         })?;
         slider.dispatch_event(&ev)?;
+        with_app(|app| app.bench_all_views = false);
         let mut compute = with_app(|app| app.compute_ms.clone()).unwrap_or_default();
         compute.sort_by(f64::total_cmp);
         times.sort_by(f64::total_cmp);
+        drawn.sort_by(f64::total_cmp);
+        next_frame_times.sort_by(f64::total_cmp);
         let out = js_sys::Object::new();
         let set = |k: &str, v: f64| {
             let _ = js_sys::Reflect::set(&out, &JsValue::from_str(k), &JsValue::from_f64(v));
@@ -2194,8 +2456,29 @@ pub fn bench_promise(steps: u32) -> js_sys::Promise {
         set("p50_ms", percentile(&times, 0.5));
         set("p95_ms", percentile(&times, 0.95));
         set("max_ms", times.last().copied().unwrap_or(f64::NAN));
+        set("drawn_p50_ms", percentile(&drawn, 0.5));
+        set("drawn_p95_ms", percentile(&drawn, 0.95));
+        set("next_frame_p50_ms", percentile(&next_frame_times, 0.5));
+        set("next_frame_p95_ms", percentile(&next_frame_times, 0.95));
         set("compute_p50_ms", percentile(&compute, 0.5));
         set("compute_p95_ms", percentile(&compute, 0.95));
+        let (skipped, near, crossings_skipped) =
+            with_app(|app| (app.skipped, app.near, app.crossings_skipped)).unwrap_or_default();
+        set("crossings_skipped", f64::from(crossings_skipped));
+        let offscreen = js_sys::Object::new();
+        let near_views = js_sys::Array::new();
+        for v in View::ALL {
+            let _ = js_sys::Reflect::set(
+                &offscreen,
+                &JsValue::from_str(v.canvas_id()),
+                &JsValue::from_f64(f64::from(skipped[v as usize])),
+            );
+            if near[v as usize] {
+                near_views.push(&JsValue::from_str(v.canvas_id()));
+            }
+        }
+        let _ = js_sys::Reflect::set(&out, &JsValue::from_str("offscreen_skipped"), &offscreen);
+        let _ = js_sys::Reflect::set(&out, &JsValue::from_str("near_views"), &near_views);
         // Per part of the frame: "p50 / p95 ms (n runs)".
         let breakdown = js_sys::Object::new();
         for (name, mut v) in with_app(|app| app.phases.clone()).unwrap_or_default() {

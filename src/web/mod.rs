@@ -2,9 +2,13 @@
 //!
 //! [`start`] installs the panic hooks first, restores the design (URL hash, then
 //! localStorage, then the default), builds the controls, draws every view once and then marks
-//! the page ready (`<body data-ready="true">`). Input events only update the [`state::Design`]
-//! and ask for an animation frame; the frame recomputes the sweeps and crossings once and
-//! repaints every view, so a burst of slider events costs one evaluation per frame.
+//! the page ready (`<body data-ready="true">`). A slider's input event (or a drag of the
+//! profile) evaluates and repaints at once when the current frame has not done so yet, so the
+//! frame being made shows it; any other change, and any further event in that frame, only
+//! updates the [`state::Design`] and asks for an animation frame, which evaluates once: a burst
+//! of events costs one evaluation per frame. Every change updates the numbers and every canvas
+//! view near the viewport (within one viewport height); a view farther away, or hidden, is
+//! drawn from the current results when it comes near (an IntersectionObserver says when).
 //!
 //! Layout: [`state`] (the serde design, URL codec), `dom` (DOM helpers), `app` (the page's
 //! state machine and drawing), [`optimize`] (the optimize panel: weights, GA/DE, slices per
@@ -43,7 +47,7 @@ pub fn start() -> Result<(), JsValue> {
     Ok(())
 }
 
-/// `?bench=N` in the URL runs [`hump_bench`] once after start and writes its JSON result into
+/// `?bench=N` in the URL (`&all=1`: every view drawn) runs [`hump_bench`] once after start and writes its JSON result into
 /// `<pre id="bench-result">` (for headless runs that cannot call JS).
 fn run_bench_from_query() {
     let search = dom::window()
@@ -57,8 +61,9 @@ fn run_bench_from_query() {
     else {
         return;
     };
+    let all = search.split(['?', '&']).any(|kv| kv == "all=1");
     wasm_bindgen_futures::spawn_local(async move {
-        let text = match wasm_bindgen_futures::JsFuture::from(bench_promise(n)).await {
+        let text = match wasm_bindgen_futures::JsFuture::from(bench_promise(n, all)).await {
             Ok(v) => js_sys::JSON::stringify(&v)
                 .ok()
                 .and_then(|s| s.as_string())
@@ -75,16 +80,17 @@ fn run_bench_from_query() {
     });
 }
 
-/// Sets `window.humpBench(steps = 60)` for the browser benchmark driver.
+/// Sets `window.humpBench(steps = 60, allViews = false)` for the browser benchmark driver.
 fn expose_bench() -> Result<(), JsValue> {
     let window = dom::window().ok_or("no window")?;
-    let f = Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(|n: JsValue| {
-        let steps = n
-            .as_f64()
-            .filter(|v| v.is_finite() && *v >= 1.0)
-            .unwrap_or(60.0);
-        bench_promise(steps.min(10_000.0) as u32)
-    });
+    let f =
+        Closure::<dyn Fn(JsValue, JsValue) -> js_sys::Promise>::new(|n: JsValue, all: JsValue| {
+            let steps = n
+                .as_f64()
+                .filter(|v| v.is_finite() && *v >= 1.0)
+                .unwrap_or(60.0);
+            bench_promise(steps.min(10_000.0) as u32, all.is_truthy())
+        });
     js_sys::Reflect::set(&window, &JsValue::from_str("humpBench"), f.as_ref())?;
     f.forget();
     Ok(())
@@ -122,9 +128,11 @@ fn mark_ready() -> Result<(), JsValue> {
 }
 
 /// Benchmark hook (also set as `window.humpBench`): drags `a1` through `steps` scripted
-/// input events, each awaited until the next animation frame has repainted every view.
-/// Resolves to `{steps, p50_ms, p95_ms, max_ms, compute_p50_ms}`.
+/// input events, each awaited until every view near the viewport is repainted and the frame
+/// that shows it rendered (`all_views`: every view, near or not). Resolves to `{steps, p50_ms,
+/// p95_ms, max_ms, drawn_p50_ms, next_frame_p50_ms, compute_p50_ms, breakdown,
+/// offscreen_skipped, ...}`; [`bench_promise`] says what each time spans.
 #[wasm_bindgen(js_name = humpBench)]
-pub fn hump_bench(steps: u32) -> js_sys::Promise {
-    bench_promise(steps)
+pub fn hump_bench(steps: u32, all_views: bool) -> js_sys::Promise {
+    bench_promise(steps, all_views)
 }
