@@ -32,6 +32,8 @@ use crate::profile::{Harmonics, Profile};
 pub struct Modal {
     /// Eigenvalues λ_k of A, all 2n (conjugates included).
     lambda: Vec<C64>,
+    /// |λ_k| (the undamped natural angular frequency of a complex pair).
+    lambda_abs: Vec<f64>,
     /// Index of the conjugate partner of each mode (itself for a real eigenvalue).
     partner: Vec<usize>,
     /// Modes used for the free response: Im λ ≥ 0, with weight 2 (complex) or 1 (real).
@@ -254,6 +256,7 @@ impl Modal {
             })
             .collect();
         Ok(Modal {
+            lambda_abs: lambda.iter().map(|l| l.norm()).collect(),
             lambda,
             partner,
             upper,
@@ -371,7 +374,7 @@ impl Modal {
         let f_max = self
             .upper
             .iter()
-            .map(|&(k, _)| self.lambda[k].norm())
+            .map(|&(k, _)| self.lambda_abs[k])
             .chain(om.iter().copied())
             .fold(0.0f64, f64::max)
             / (2.0 * std::f64::consts::PI);
@@ -547,7 +550,7 @@ impl Modal {
         speed_of.extend(
             self.upper
                 .iter()
-                .map(|&(k, _)| self.lambda[k].norm())
+                .map(|&(k, _)| self.lambda_abs[k])
                 .chain(om.iter().copied()),
         );
         let speed_of = &speed_of[..];
@@ -818,15 +821,12 @@ impl Modal {
                     set(tj, pre, pim, zh);
                 } else {
                     let at = level * stride;
-                    for (((a, b), &c), &d) in pre
-                        .iter_mut()
-                        .zip(pim.iter_mut())
-                        .zip(&mul_re[at..at + stride])
-                        .zip(&mul_im[at..at + stride])
-                    {
-                        let (x, y) = (*a, *b);
-                        *a = x * c - y * d;
-                        *b = x * d + y * c;
+                    let (mr, mi) = (&mul_re[at..at + stride], &mul_im[at..at + stride]);
+                    let (re, im) = (&mut pre[..stride], &mut pim[..stride]);
+                    for i in 0..stride {
+                        let (x, y) = (re[i], im[i]);
+                        re[i] = x * mr[i] - y * mi[i];
+                        im[i] = x * mi[i] + y * mr[i];
                     }
                     tj = next;
                 }

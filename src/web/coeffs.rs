@@ -14,8 +14,8 @@
 
 use std::cell::RefCell;
 
+use super::canvas::FastCanvas;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use wasm_bindgen::JsCast;
 use web_sys::{Element, HtmlCanvasElement, HtmlInputElement, PointerEvent};
 
@@ -107,7 +107,7 @@ fn draw(b: &mut Bars) {
         }
     }
     let _ = c.set_attribute("aria-label", &aria_label(b));
-    let Some(backend) = CanvasBackend::with_canvas_object(c.clone()) else {
+    let Some(backend) = FastCanvas::new(c.clone()) else {
         return;
     };
     let bars = CoeffBars {
