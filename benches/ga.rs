@@ -61,24 +61,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         maxgen,
         ..GaSettings::default()
     })?;
-    let cpu0 = cpu_seconds();
-    let t = Instant::now();
-    let state = run(&ga, &problem, ga.init(&problem, 1)?, &mut [])?;
-    let secs = t.elapsed().as_secs_f64();
-    let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| b - a);
-    let best = ga.best(&state);
-    println!(
-        "GA NIND 30, MAXGEN {maxgen}: {} evaluations in {secs:.2} s = {:.0} evaluations/s; best f {:.5} m/s²",
-        state.evaluations,
-        state.evaluations as f64 / secs,
-        best.objective
-    );
-    if let Some(c) = cpu {
-        println!(
-            "  CPU time {c:.2} s = {:.0} evaluations per CPU second (wall time includes waiting \
-             for a shared core)",
-            state.evaluations as f64 / c
-        );
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut threads = vec![1];
+    if cores > 1 {
+        threads.push(cores);
     }
+    let mut best_f = Vec::new();
+    for &n in &threads {
+        let problem = problem.clone().with_threads(n);
+        let cpu0 = cpu_seconds();
+        let t = Instant::now();
+        let state = run(&ga, &problem, ga.init(&problem, 1)?, &mut [])?;
+        let secs = t.elapsed().as_secs_f64();
+        let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| b - a);
+        let best = ga.best(&state);
+        best_f.push(best.objective);
+        println!(
+            "GA NIND 30, MAXGEN {maxgen}, {n} thread(s): {} evaluations in {secs:.2} s = {:.0} \
+             evaluations/s; best f {:.5} m/s²",
+            state.evaluations,
+            state.evaluations as f64 / secs,
+            best.objective
+        );
+        if let Some(c) = cpu {
+            println!(
+                "  CPU time {c:.2} s = {:.0} evaluations per CPU second (wall time includes \
+                 waiting for a shared core)",
+                state.evaluations as f64 / c
+            );
+        }
+    }
+    // Evaluations are pure: the run is the same on any number of threads.
+    if best_f.windows(2).any(|w| w[0] != w[1]) {
+        return Err(format!("runs on {threads:?} threads differ: {best_f:?}").into());
+    }
+    println!("(machine: {cores} logical cores)");
     Ok(())
 }

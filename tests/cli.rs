@@ -1032,3 +1032,26 @@ fn sweep_comfort_off_skips_the_comfort_figures() {
     ]);
     assert!(err.contains("--comfort"), "{err}");
 }
+
+#[test]
+fn optimize_threads_flag() {
+    // Same seed, one or two threads: the same run.
+    let base = [
+        "optimize",
+        "--weights",
+        "1,1,1,1",
+        "--generations",
+        "3",
+        "--seed",
+        "5",
+        "--json",
+    ];
+    let one = ok_json(&[&base[..], &["--threads", "1"]].concat());
+    let two = ok_json(&[&base[..], &["--threads", "2"]].concat());
+    assert_eq!(one["objective"], two["objective"]);
+    assert_eq!(one["coefficients_m"], two["coefficients_m"]);
+    let o = hump(&[&base[..], &["--threads", "0"]].concat());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--threads"), "{}", stderr(&o));
+    assert!(ok(&["optimize", "--help"]).contains("--threads <N>"));
+}

@@ -538,3 +538,28 @@ fn objective_is_even_in_the_coefficients() {
     );
     assert!((a - b).abs() < 1e-9 * a, "{a} vs {b}");
 }
+
+#[test]
+fn runs_on_two_threads_equal_runs_on_one() {
+    // Evaluations are pure and a batch keeps its order, so GA and DE runs are identical
+    // whatever the number of threads.
+    let one = HumpProblem::with_presets(HumpSettings::default()).unwrap();
+    let two = one.clone().with_threads(2);
+    assert_eq!(two.thread_count(), 2);
+    let ga = Ga::new(GaSettings {
+        maxgen: 4,
+        ..GaSettings::default()
+    })
+    .unwrap();
+    let a = run(&ga, &one, ga.init(&one, 3).unwrap(), &mut []).unwrap();
+    let b = run(&ga, &two, ga.init(&two, 3).unwrap(), &mut []).unwrap();
+    assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+    let de = De::new(DeSettings {
+        maxgen: 3,
+        ..DeSettings::default()
+    })
+    .unwrap();
+    let a = run(&de, &one, de.init(&one, 3).unwrap(), &mut []).unwrap();
+    let b = run(&de, &two, de.init(&two, 3).unwrap(), &mut []).unwrap();
+    assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+}

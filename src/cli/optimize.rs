@@ -55,6 +55,10 @@ pub struct OptimizeArgs {
     /// Seed of the run; without it one is drawn from the operating system and printed.
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
+    /// Threads evaluating a generation at once (default: every core); the result does not
+    /// depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
     /// Speed grid of the objective, km/h.
     #[arg(long, value_name = "FROM:TO:STEP", default_value = "5:100:5")]
     speeds: String,
@@ -186,7 +190,8 @@ pub fn run_optimize(args: &OptimizeArgs) -> CliResult<String> {
         }
         None => {
             let settings = settings_from(args)?;
-            let problem = HumpProblem::new(settings.clone(), car.clone(), truck.clone())?;
+            let problem = HumpProblem::new(settings.clone(), car.clone(), truck.clone())?
+                .with_threads(threads(args.threads)?);
             let seed = match args.seed {
                 Some(s) => s,
                 None => {
@@ -224,7 +229,8 @@ pub fn run_optimize(args: &OptimizeArgs) -> CliResult<String> {
             }
         }
     };
-    let problem = HumpProblem::new(saved.problem.clone(), car, truck)?;
+    let problem =
+        HumpProblem::new(saved.problem.clone(), car, truck)?.with_threads(threads(args.threads)?);
     let mut log = StderrLog {
         every: args.log_every,
     };
@@ -327,6 +333,19 @@ pub struct CompareArgs {
     /// Write the markdown here instead of stdout (e.g. docs/optimizer-comparison.md).
     #[arg(long, value_name = "FILE")]
     output: Option<String>,
+    /// Threads evaluating a generation at once (default: every core); the results do not
+    /// depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+}
+
+/// `--threads`: at least 1; default every core the OS offers.
+fn threads(arg: Option<usize>) -> CliResult<usize> {
+    match arg {
+        Some(0) => Err(CliError::new("--threads: must be at least 1")),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
 }
 
 fn seeds(text: &str) -> CliResult<Vec<u64>> {
@@ -358,6 +377,7 @@ pub fn run_compare(args: &CompareArgs) -> CliResult<String> {
             maxgen: args.generations,
             ..GaSettings::default()
         },
+        threads: threads(args.threads)?,
         ..ComparisonSettings::default()
     };
     let text = report::comparison(&settings, &car, &truck, &mut |line| eprintln!("{line}"))?;
@@ -375,6 +395,10 @@ pub struct PaperCheckArgs {
     /// Write the markdown here instead of stdout (e.g. docs/paper-check.md).
     #[arg(long, value_name = "FILE")]
     output: Option<String>,
+    /// Threads evaluating a generation at once (default: every core); the results do not
+    /// depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
 }
 
 pub fn run_paper_check(args: &PaperCheckArgs) -> CliResult<String> {
@@ -388,6 +412,7 @@ pub fn run_paper_check(args: &PaperCheckArgs) -> CliResult<String> {
             ..GaSettings::default()
         },
         seeds: s,
+        threads: threads(args.threads)?,
     };
     let text = report::paper_check(&settings, &car, &truck, &mut |line| eprintln!("{line}"))?;
     emit(text, &args.output)

@@ -164,9 +164,9 @@ impl Solver for De {
                     .collect()
             })
             .collect();
-        let evals = population
-            .iter()
-            .map(|x| check_eval(problem.evaluate(x)?))
+        let evals = super::evaluate_batch(problem, &population)
+            .into_iter()
+            .map(|e| check_eval(e?))
             .collect::<Result<Vec<_>>>()?;
         let n = evals.len();
         Ok(DeState {
@@ -236,8 +236,9 @@ impl Solver for De {
                 .collect();
             trials.push(trial);
         }
-        for (i, trial) in trials.into_iter().enumerate() {
-            let e = check_eval(problem.evaluate(&trial)?)?;
+        let evals = super::evaluate_batch(problem, &trials);
+        for (i, (trial, e)) in trials.into_iter().zip(evals).enumerate() {
+            let e = check_eval(e?)?;
             state.evaluations += 1;
             if e.deb_cmp(&state.evaluations_of_population[i]).is_le() {
                 state.population[i] = trial;

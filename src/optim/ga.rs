@@ -191,9 +191,10 @@ impl Ga {
         bounds: &[(f64, f64)],
         chroms: &[Chromosome],
     ) -> Result<Vec<Evaluation>> {
-        chroms
-            .iter()
-            .map(|c| check_eval(problem.evaluate(&self.decode(c, bounds))?))
+        let points: Vec<Vec<f64>> = chroms.iter().map(|c| self.decode(c, bounds)).collect();
+        super::evaluate_batch(problem, &points)
+            .into_iter()
+            .map(|e| check_eval(e?))
             .collect()
     }
 

@@ -95,12 +95,49 @@ impl Evaluation {
     }
 }
 
-/// A minimisation problem over a box.
-pub trait Problem {
+/// A minimisation problem over a box. `Sync`, so a batch of points can be evaluated on several
+/// threads (natively; see [`Problem::threads`]).
+pub trait Problem: Sync {
     /// Lower and upper bound of each design variable (the length is the dimension).
     fn bounds(&self) -> Vec<(f64, f64)>;
     /// Evaluates one point (inside the bounds).
     fn evaluate(&self, x: &[f64]) -> Result<Evaluation>;
+    /// How many threads may evaluate a batch of points at once (default 1). Evaluations are
+    /// pure, so the results, and therefore every run, are the same for any number.
+    fn threads(&self) -> usize {
+        1
+    }
+}
+
+/// Evaluates `points` in order, on up to `problem.threads()` threads (natively; one in wasm).
+pub fn evaluate_batch<P: Problem + ?Sized>(
+    problem: &P,
+    points: &[Vec<f64>],
+) -> Vec<Result<Evaluation>> {
+    let threads = problem.threads().clamp(1, points.len().max(1));
+    if cfg!(target_arch = "wasm32") || threads == 1 || points.len() < 2 {
+        return points.iter().map(|x| problem.evaluate(x)).collect();
+    }
+    let chunk = points.len().div_ceil(threads);
+    std::thread::scope(|scope| {
+        let rest: Vec<_> = points
+            .chunks(chunk)
+            .skip(1)
+            .map(|c| scope.spawn(move || c.iter().map(|x| problem.evaluate(x)).collect::<Vec<_>>()))
+            .collect();
+        let mut out: Vec<Result<Evaluation>> = points[..chunk]
+            .iter()
+            .map(|x| problem.evaluate(x))
+            .collect();
+        for h in rest {
+            match h.join() {
+                Ok(v) => out.extend(v),
+                // A worker's panic is the evaluation's own: pass it on unchanged.
+                Err(payload) => std::panic::resume_unwind(payload),
+            }
+        }
+        out
+    })
 }
 
 /// The test problem f(x) = Σ (x_i − c_i)², optimum 0 at c: checks that the solvers converge.

@@ -274,6 +274,8 @@ pub struct HumpProblem {
     truck: Evaluator,
     /// Speeds below the largest lift-off minimum that are not on the grid (grid step beyond).
     extra_check_speeds: Vec<f64>,
+    /// Threads that evaluate a generation's points at once (natively).
+    threads: usize,
 }
 
 impl HumpProblem {
@@ -310,7 +312,20 @@ impl HumpProblem {
             car,
             truck,
             extra_check_speeds: extra,
+            threads: 1,
         })
+    }
+
+    /// Lets a generation's points be evaluated on `threads` threads at once (natively; the
+    /// browser build always uses one). The results are the same for any number.
+    pub fn with_threads(mut self, threads: usize) -> HumpProblem {
+        self.threads = threads.max(1);
+        self
+    }
+
+    /// Threads evaluating at once (see [`HumpProblem::with_threads`]).
+    pub fn thread_count(&self) -> usize {
+        self.threads
     }
 
     /// A problem over the preset car and truck.
@@ -528,6 +543,10 @@ impl Problem for HumpProblem {
             objective: e.objective,
             violation: e.violation,
         })
+    }
+
+    fn threads(&self) -> usize {
+        self.threads
     }
 }
 

@@ -103,6 +103,8 @@ pub struct ComparisonSettings {
     /// DE settings; its generation count is set from the GA's budget so both use the same
     /// number of evaluations.
     pub de: DeSettings,
+    /// Threads evaluating a generation at once (default 1; results do not depend on it).
+    pub threads: usize,
 }
 
 impl Default for ComparisonSettings {
@@ -112,6 +114,7 @@ impl Default for ComparisonSettings {
             cases: PAPER_CASES.to_vec(),
             ga: GaSettings::default(),
             de: DeSettings::default(),
+            threads: 1,
         }
     }
 }
@@ -224,7 +227,8 @@ pub fn comparison(
             weights: *q,
             ..HumpSettings::default()
         };
-        let problem = HumpProblem::new(hs, car.clone(), truck.clone())?;
+        let problem =
+            HumpProblem::new(hs, car.clone(), truck.clone())?.with_threads(settings.threads);
         for alg in [Algorithm::Ga, Algorithm::De] {
             let mut fs = Vec::new();
             let mut evals = 0;
@@ -286,6 +290,8 @@ pub struct PaperCheckSettings {
     pub ga: GaSettings,
     /// One seed per case (default 1, 2, 3).
     pub seeds: [u64; 3],
+    /// Threads evaluating a generation at once (default 1; results do not depend on it).
+    pub threads: usize,
 }
 
 impl Default for PaperCheckSettings {
@@ -293,6 +299,7 @@ impl Default for PaperCheckSettings {
         PaperCheckSettings {
             ga: GaSettings::default(),
             seeds: [1, 2, 3],
+            threads: 1,
         }
     }
 }
@@ -459,7 +466,8 @@ pub fn paper_check(
             weights: *q,
             ..HumpSettings::default()
         };
-        let problem = HumpProblem::new(hs, car.clone(), truck.clone())?;
+        let problem =
+            HumpProblem::new(hs, car.clone(), truck.clone())?.with_threads(settings.threads);
         let o = optimize(
             &problem,
             Algorithm::Ga,

@@ -34,6 +34,8 @@ pub struct Modal {
     lambda: Vec<C64>,
     /// |λ_k| (the undamped natural angular frequency of a complex pair).
     lambda_abs: Vec<f64>,
+    /// Tells this decomposition from others in the per-thread buffers (never 0).
+    id: u64,
     /// Index of the conjugate partner of each mode (itself for a real eigenvalue).
     partner: Vec<usize>,
     /// Modes used for the free response: Im λ ≥ 0, with weight 2 (complex) or 1 (real).
@@ -255,7 +257,9 @@ impl Modal {
                     .collect()
             })
             .collect();
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Ok(Modal {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             lambda_abs: lambda.iter().map(|l| l.norm()).collect(),
             lambda,
             partner,
@@ -345,6 +349,7 @@ impl Modal {
             slope,
             d_start,
             d_pre,
+            mode_mul,
         } = work;
         let ns = self.lambda.len();
         let nu = self.upper.len();
@@ -519,17 +524,26 @@ impl Modal {
         let max_level = if want == Want::All { 0 } else { MAX_LEVEL };
         // Multipliers per level, repeated for every probe so one flat loop turns all phasors.
         let stride = np * nph;
+        let zh = reuse(zh, nr, c0);
         let mul_re = reuse(mul_re, (max_level + 1) * stride, 0.0);
         let mul_im = reuse(mul_im, (max_level + 1) * stride, 0.0);
-        for (u, &(k, _)) in self.upper.iter().enumerate() {
-            let m = (self.lambda[k] * dt).exp();
+        // The modes' e^{λ dt}: the same for every call with this base step (most calls, as
+        // the step is usually the cap), so it is kept with the step it was made for.
+        if mode_mul.0 != (self.id, dt.to_bits()) || mode_mul.1.len() != nu {
+            mode_mul.1.clear();
+            mode_mul
+                .1
+                .extend(self.upper.iter().map(|&(k, _)| (self.lambda[k] * dt).exp()));
+            mode_mul.0 = (self.id, dt.to_bits());
+        }
+        for (u, m) in mode_mul.1.iter().enumerate() {
             mul_re[u] = m.re;
             mul_im[u] = m.im;
         }
+        harmonic_phasors(om, multiples, dt, zh);
         for r in 0..nr {
-            let m = C64::from_polar(1.0, om[r] * dt);
-            mul_re[nu + r] = m.re;
-            mul_im[nu + r] = m.im;
+            mul_re[nu + r] = zh[r].re;
+            mul_im[nu + r] = zh[r].im;
         }
         for l in 0..=max_level {
             if l > 0 {
@@ -579,7 +593,6 @@ impl Modal {
         };
         let d_start = reuse(d_start, np, 0.0);
         let d_pre = reuse(d_pre, np, 0.0);
-        let zh = reuse(zh, nr, c0);
         let mut ex = Extremes::new();
         // Largest |y − offset| per probe so far: the scale against which components are
         // negligible.
@@ -1117,6 +1130,8 @@ struct Work {
     slope: Vec<C64>,
     d_start: Vec<f64>,
     d_pre: Vec<f64>,
+    /// e^{λ dt} of the upper modes, for (Modal::id, dt bits).
+    mode_mul: ((u64, u64), Vec<C64>),
 }
 
 thread_local! {
