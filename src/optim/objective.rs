@@ -381,7 +381,12 @@ impl HumpProblem {
         let mut violation = 0.0;
         let mut violated = Vec::new();
         // Geometry first.
-        let (hmin, hmax) = height_range(profile);
+        // (Sampling the shape costs a few hundred sines: only when a constraint needs it.)
+        let (hmin, hmax) = if c.no_dip || c.height_envelope_m.is_some() {
+            height_range(profile)
+        } else {
+            (0.0, 0.0)
+        };
         if c.no_dip && hmin < -crate::profile::DIP_TOLERANCE_M {
             violation += -hmin / violation_scale::HEIGHT_M;
             violated.push("no_dip".to_string());

@@ -350,6 +350,7 @@ impl Modal {
             d_start,
             d_pre,
             mode_mul,
+            decay: decay_store,
         } = work;
         let ns = self.lambda.len();
         let nu = self.upper.len();
@@ -437,6 +438,7 @@ impl Modal {
         let mut t0 = 0.0;
         let mut active_prev = [false, false];
         let ph = reuse(ph, nr, c0);
+        let mut decay: (f64, Vec<C64>) = (f64::NAN, std::mem::take(decay_store));
         for w in cuts.windows(2) {
             let (ta, tb) = (w[0], w[1]);
             if tb <= ta {
@@ -449,6 +451,16 @@ impl Modal {
             };
             let active = [mid < t_hump, mid >= tau && mid < rear_exit];
             harmonic_phasors(om, multiples, ta, ph);
+            // e^{λ (ta − t0)}: the first and the third stretch last equally long
+            // (min(L/v, τ)), so their exponentials are shared.
+            let d = ta - t0;
+            if d > 0.0 && (decay.0.is_nan() || (d - decay.0).abs() > 1e-14 * d) {
+                decay.1.clear();
+                decay
+                    .1
+                    .extend(self.upper.iter().map(|&(k, _)| (self.lambda[k] * d).exp()));
+                decay.0 = d;
+            }
             for (u, &(k, _)) in self.upper.iter().enumerate() {
                 let kb = self.partner[k];
                 let mut jump = c0;
@@ -464,8 +476,8 @@ impl Modal {
                         jump += sign * 0.5 * (ek + ekb.conj());
                     }
                 }
-                if ta > t0 {
-                    eta[u] *= (self.lambda[k] * (ta - t0)).exp();
+                if d > 0.0 {
+                    eta[u] *= decay.1[u];
                 }
                 eta[u] += jump;
             }
@@ -1044,6 +1056,7 @@ impl Modal {
         if ub.is_none() {
             ex.min_gap = (f64::NAN, f64::NAN, f64::NAN);
         }
+        *decay_store = decay.1;
         Ok(ex)
     }
 }
@@ -1132,6 +1145,8 @@ struct Work {
     d_pre: Vec<f64>,
     /// e^{λ dt} of the upper modes, for (Modal::id, dt bits).
     mode_mul: ((u64, u64), Vec<C64>),
+    /// e^{λ d} of the upper modes for one stretch length d.
+    decay: Vec<C64>,
 }
 
 thread_local! {
