@@ -553,7 +553,10 @@ fn runs_on_two_threads_equal_runs_on_one() {
     .unwrap();
     let a = run(&ga, &one, ga.init(&one, 3).unwrap(), &mut []).unwrap();
     let b = run(&ga, &two, ga.init(&two, 3).unwrap(), &mut []).unwrap();
-    assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+    assert_eq!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&b).unwrap()
+    );
     let de = De::new(DeSettings {
         maxgen: 3,
         ..DeSettings::default()
@@ -561,5 +564,8 @@ fn runs_on_two_threads_equal_runs_on_one() {
     .unwrap();
     let a = run(&de, &one, de.init(&one, 3).unwrap(), &mut []).unwrap();
     let b = run(&de, &two, de.init(&two, 3).unwrap(), &mut []).unwrap();
-    assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+    assert_eq!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&b).unwrap()
+    );
 }
