@@ -569,3 +569,28 @@ fn runs_on_two_threads_equal_runs_on_one() {
         serde_json::to_string(&b).unwrap()
     );
 }
+
+#[test]
+fn a_saved_run_with_no_feasible_member_round_trips_through_json() {
+    // A generation without a feasible member has a NaN mean; JSON has no NaN, so it is written
+    // as null and read back as NaN (before, --resume could not read such a state).
+    let mut problem_sphere = sphere();
+    problem_sphere.x0_at_least = Some(1e9); // nothing is ever feasible
+    let ga = small_ga(2);
+    let s = run(
+        &ga,
+        &problem_sphere,
+        ga.init(&problem_sphere, 9).unwrap(),
+        &mut [],
+    )
+    .unwrap();
+    assert!(s.history.iter().all(|r| r.mean_feasible_objective.is_nan()));
+    let text = serde_json::to_string(&s).unwrap();
+    assert!(text.contains("\"mean_feasible_objective\":null"));
+    let back: GaState = serde_json::from_str(&text).unwrap();
+    assert!(back
+        .history
+        .iter()
+        .all(|r| r.mean_feasible_objective.is_nan()));
+    assert_eq!(serde_json::to_string(&back).unwrap(), text);
+}

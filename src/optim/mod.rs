@@ -193,6 +193,24 @@ pub struct Best {
     pub violation: f64,
 }
 
+/// An f64 that may be NaN, written as null (JSON has no NaN) and read back as NaN, so a saved
+/// run with a generation that had no feasible member still resumes.
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_nan() {
+            s.serialize_none()
+        } else {
+            s.serialize_some(v)
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+}
+
 /// What one generation produced (given to observers and kept in the state's history).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GenerationReport {
@@ -204,7 +222,9 @@ pub struct GenerationReport {
     pub best_objective: f64,
     /// Violation of that best individual (0: feasible).
     pub best_violation: f64,
-    /// Mean objective of the population's feasible members (NaN when none is feasible).
+    /// Mean objective of the population's feasible members (NaN when none is feasible; null
+    /// in JSON, which has no NaN, and read back as NaN).
+    #[serde(with = "nan_as_null")]
     pub mean_feasible_objective: f64,
     /// Number of feasible members.
     pub feasible: usize,
