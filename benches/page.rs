@@ -8,6 +8,13 @@
 //!   frame that shows the result has been produced), from a1's minimum to its maximum. The
 //!   floor of that method, two frames with no event, is printed too.
 //! - The bundle size: raw and gzip (level 9) bytes of `dist/*.wasm` and `dist/*.js`.
+//! - The paper-size GA run (NIND 30, MAXGEN 1000: 27,030 evaluations, 20 speeds, car and
+//!   truck, seed 1): first the pure wasm compute through the page's `window.humpBenchGa` (one
+//!   blocking run on the page's thread: evaluations per second in wasm), then the run as a user
+//!   sees it: the optimize panel set to the GA, 1000 generations, seed 1, Start, and the
+//!   elapsed time the panel reports when it says "finished" (plus the driver's wall time from
+//!   the click). Then a second run with a scripted a1 drag during it: input -> second frame
+//!   while the optimizer runs, against the same floor. `HUMP_BENCH_MAXGEN=N` shortens both.
 //!
 //! Runs only when `HUMP_E2E_DIST` names the built bundle (`scripts/bench.sh` sets it):
 //!
@@ -54,7 +61,10 @@ fn main() {
     }
     let result = support::runtime().block_on(async {
         let browser = Browser::start(&dist).await?;
-        let result = drag(&browser).await;
+        let mut result = drag(&browser).await;
+        if result.is_ok() {
+            result = ga(&browser).await;
+        }
         browser.close().await;
         result
     });
@@ -161,6 +171,157 @@ async fn drag(browser: &Browser) -> Step {
     print_stats("input -> second frame after it", &mut repaint);
     print_stats("floor: two frames, no input", &mut floor);
     Ok(())
+}
+
+/// The GA figures: the pure compute (the hook) and the panel's run, undisturbed and with a
+/// drag of a1 during it.
+async fn ga(browser: &Browser) -> Step {
+    let generations: usize = std::env::var("HUMP_BENCH_MAXGEN")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1000);
+    println!("paper-size GA run, NIND 30, MAXGEN {generations}, seed 1:");
+    let hook = browser
+        .js(
+            "look for the GA bench hook",
+            "return typeof window.humpBenchGa === 'function';",
+            vec![],
+        )
+        .await?;
+    if hook == json!(true) {
+        let result = browser
+            .js_async(
+                "window.humpBenchGa",
+                "const [n, done] = arguments;\
+                 Promise.resolve(window.humpBenchGa(n))\
+                   .then(r => done({ ok: r }), e => done({ error: String(e) }));",
+                vec![json!(generations)],
+            )
+            .await?;
+        if let Some(error) = result.get("error") {
+            return Err(format!("window.humpBenchGa failed: {error}"));
+        }
+        println!("  pure wasm compute on the page's thread (window.humpBenchGa):");
+        if let Some(fields) = result.get("ok").and_then(Value::as_object) {
+            for (key, value) in fields {
+                println!("    {key:<32} {value}");
+            }
+        }
+    } else {
+        println!("  pure wasm compute: the page has no window.humpBenchGa");
+    }
+    // The panel: the paper's settings, a fixed seed, nothing else going on.
+    browser
+        .js(
+            "set the optimize panel",
+            "const [n] = arguments;\
+             const set = (id, v) => { const el = document.getElementById(id);\
+               el.value = String(v);\
+               for (const t of ['input', 'change'])\
+                 el.dispatchEvent(new Event(t, { bubbles: true })); };\
+             set('opt-case', '1'); set('opt-algorithm', 'ga'); set('opt-population', 30);\
+             set('opt-generations', n); set('opt-ggap', 0.9); set('opt-preci', 24);\
+             set('opt-seed', 1);\
+             for (const id of ['opt-no-dip', 'opt-envelope']) {\
+               const el = document.getElementById(id);\
+               if (el.checked) { el.checked = false;\
+                 el.dispatchEvent(new Event('change', { bubbles: true })); } }\
+             for (const id of ['opt-min-length', 'opt-liftoff-car', 'opt-liftoff-truck']) set(id, '');\
+             return true;",
+            vec![json!(generations)],
+        )
+        .await?;
+    let (text, wall) = panel_run(browser, false).await?;
+    println!("  in the page (optimize panel, Start until \"finished\", no input meanwhile):");
+    println!("    panel says: {text}");
+    println!("    driver: click -> \"finished\" {:.2} s", wall / 1e3);
+    // Again, with a drag of a1 while it runs: does the page still repaint within a frame?
+    panel_run(browser, true).await?;
+    Ok(())
+}
+
+/// Clicks Start and waits for "finished" (or, with `drag`, drags a1 during the run and then
+/// clicks Stop). Returns the panel's status text and the wall time from the click, ms.
+async fn panel_run(browser: &Browser, drag: bool) -> Step<(String, f64)> {
+    browser
+        .js(
+            "start the run",
+            "window.__humpGaDone = null;\
+             const status = document.getElementById('opt-status');\
+             const t0 = performance.now();\
+             const done = () => { const text = status.textContent;\
+               if (/^(finished|failed|stopped)/.test(text)) {\
+                 window.__humpGaDone = { ms: performance.now() - t0, text }; mo.disconnect(); } };\
+             const mo = new MutationObserver(done);\
+             mo.observe(status, { childList: true, characterData: true, subtree: true });\
+             document.getElementById('opt-start').click();\
+             return true;",
+            vec![],
+        )
+        .await?;
+    if drag {
+        let range = browser
+            .js(
+                "read a1",
+                "const el = document.getElementById('a1');\
+                 return [Number(el.min || 0), Number(el.max || 100)];",
+                vec![],
+            )
+            .await?;
+        let (min, max) = match range.as_array().map(|a| a.as_slice()) {
+            Some([min, max]) => (min.as_f64().unwrap_or(0.0), max.as_f64().unwrap_or(100.0)),
+            _ => return Err("#a1 is missing".into()),
+        };
+        // Let the run get going, then the floor and the drag while it runs.
+        tokio::time::sleep(std::time::Duration::from_millis(500)).await;
+        let mut floor = Vec::new();
+        for _ in 0..20 {
+            floor.push(time_step(browser, None).await?.1);
+        }
+        let (mut handler, mut repaint) = (Vec::new(), Vec::new());
+        for i in 0..STEPS {
+            let value = min + (max - min) * i as f64 / (STEPS - 1) as f64;
+            let (h, r) = time_step(browser, Some(value)).await?;
+            handler.push(h);
+            repaint.push(r);
+        }
+        let status = browser
+            .js(
+                "read the status",
+                "return document.getElementById('opt-status').textContent;",
+                vec![],
+            )
+            .await?;
+        let status = status.as_str().unwrap_or_default().to_string();
+        println!("  a1 dragged during a run ({STEPS} steps; the run then: {status}):");
+        print_stats("input handler (synchronous)", &mut handler);
+        print_stats("input -> second frame after it", &mut repaint);
+        print_stats("floor: two frames, no input", &mut floor);
+        if !status.starts_with("running") {
+            println!("    (the run was no longer running at the end of the drag)");
+        }
+        browser
+            .js(
+                "stop the run",
+                "document.getElementById('opt-stop').click(); return true;",
+                vec![],
+            )
+            .await?;
+    }
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
+    loop {
+        let done = browser
+            .js("poll the run", "return window.__humpGaDone;", vec![])
+            .await?;
+        if let Some(text) = done.get("text").and_then(Value::as_str) {
+            let ms = done.get("ms").and_then(Value::as_f64).unwrap_or(f64::NAN);
+            return Ok((text.to_string(), ms));
+        }
+        if std::time::Instant::now() > deadline {
+            return Err("the optimize panel did not finish within 600 s".into());
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(200)).await;
+    }
 }
 
 /// One step: sets a1 to `value` and dispatches `input` (or, with `None`, nothing), then

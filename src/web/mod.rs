@@ -76,7 +76,8 @@ fn run_bench_from_query() {
     });
 }
 
-/// Sets `window.humpBench(steps = 60)` for the browser benchmark driver.
+/// Sets `window.humpBench(steps = 60)` and `window.humpBenchGa(generations = 1000)` (see
+/// [`optimize::bench_ga`]; a promise of its report) for the browser benchmark driver.
 fn expose_bench() -> Result<(), JsValue> {
     let window = dom::window().ok_or("no window")?;
     let f = Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(|n: JsValue| {
@@ -87,6 +88,21 @@ fn expose_bench() -> Result<(), JsValue> {
         bench_promise(steps.min(10_000.0) as u32)
     });
     js_sys::Reflect::set(&window, &JsValue::from_str("humpBench"), f.as_ref())?;
+    f.forget();
+    let f = Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(|n: JsValue| {
+        let generations = n
+            .as_f64()
+            .filter(|v| v.is_finite() && *v >= 1.0)
+            .unwrap_or(1000.0)
+            .min(optimize::MAX_GENERATIONS as f64) as usize;
+        let result = optimize::bench_ga(generations)
+            .and_then(|r| serde_wasm_bindgen::to_value(&r).map_err(|e| e.to_string()));
+        match result {
+            Ok(v) => js_sys::Promise::resolve(&v),
+            Err(e) => js_sys::Promise::reject(&JsValue::from_str(&e)),
+        }
+    });
+    js_sys::Reflect::set(&window, &JsValue::from_str("humpBenchGa"), f.as_ref())?;
     f.forget();
     Ok(())
 }

@@ -1214,3 +1214,63 @@ impl Panel {
         Ok(())
     }
 }
+
+// ---------------------------------------------------------------- the benchmark hook
+
+/// What [`bench_ga`] measured: the paper-size GA run (or `generations` of it) computed straight
+/// through on the calling thread, as `cargo bench --bench ga` does natively.
+#[derive(Clone, Debug, Serialize)]
+pub struct GaBenchReport {
+    /// The generation limit (the paper: 1000).
+    pub generations: usize,
+    /// Objective evaluations done (NIND + generations × 27 for the paper's settings).
+    pub evaluations: usize,
+    /// Wall time of the run, s.
+    pub seconds: f64,
+    /// Evaluations per second of the run.
+    pub evaluations_per_s: f64,
+    /// One objective evaluation (20 speeds × 2 vehicles) of a fixed design, µs (mean of 200).
+    pub evaluation_us: f64,
+    /// The best objective found, m/s².
+    pub best_objective: f64,
+}
+
+/// The benchmark behind `window.humpBenchGa(generations)`: the paper's GA (NIND 30, GGAP 0.9,
+/// PRECI 24, Case I, preset car and truck, 20 speeds, seed 1) for `generations` generations,
+/// computed in one go on this thread (it blocks the page: a measurement, not a feature), timed
+/// with `performance.now()`.
+pub fn bench_ga(generations: usize) -> Result<GaBenchReport, String> {
+    use crate::model::Vehicle;
+    use crate::optim::ga::Ga;
+    use crate::optim::{run, Solver};
+    let car = Evaluator::new(&Vehicle::preset("car").map_err(|e| e.to_string())?)
+        .map_err(|e| e.to_string())?;
+    let truck = Evaluator::new(&Vehicle::preset("truck").map_err(|e| e.to_string())?)
+        .map_err(|e| e.to_string())?;
+    let problem =
+        HumpProblem::new(HumpSettings::default(), car, truck).map_err(|e| e.to_string())?;
+    let x = [0.075, 0.0, 0.0, 0.0, 0.0, 4.0];
+    let m = 200;
+    let t = dom::now_ms();
+    for _ in 0..m {
+        problem.evaluate(&x).map_err(|e| e.to_string())?;
+    }
+    let evaluation_us = (dom::now_ms() - t) * 1e3 / f64::from(m);
+    let ga = Ga::new(GaSettings {
+        maxgen: generations,
+        ..GaSettings::default()
+    })
+    .map_err(|e| e.to_string())?;
+    let t = dom::now_ms();
+    let state = ga.init(&problem, 1).map_err(|e| e.to_string())?;
+    let state = run(&ga, &problem, state, &mut []).map_err(|e| e.to_string())?;
+    let seconds = (dom::now_ms() - t) / 1e3;
+    Ok(GaBenchReport {
+        generations,
+        evaluations: state.evaluations,
+        seconds,
+        evaluations_per_s: state.evaluations as f64 / seconds,
+        evaluation_us,
+        best_objective: ga.best(&state).objective,
+    })
+}
