@@ -419,3 +419,120 @@ fn fields_the_run_does_not_use_keep_their_last_good_value_while_typing() {
     };
     assert_eq!(form.settings(Some(&last)).unwrap_err().field, "opt-f");
 }
+
+// ---------------------------------------------------------------- the worker
+
+use hump::metrics::Evaluator;
+use hump::model::Vehicle;
+use hump::optim::objective::HumpProblem;
+use hump::web::state::Vehicles;
+use hump::web::worker::{from_js, to_js, FromWorker, ToWorker, WorkerLink};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+fn vehicles() -> Vehicles {
+    Vehicles {
+        car: Vehicle::preset("car").unwrap(),
+        truck: Vehicle::preset("truck").unwrap(),
+    }
+}
+
+#[wasm_bindgen_test]
+fn worker_messages_keep_nan_the_largest_seed_and_the_generator() {
+    let p = sphere();
+    let mut r = SliceRunner::start(&plan("5"), &p, u64::MAX).unwrap();
+    r.slice(&p, 3.0, &mut clock(1.0));
+    if let hump::optim::saved::RunState::Ga { state, .. } = &mut r.run.run {
+        // No feasible member: the mean is NaN (JSON would turn it into null).
+        state.history[1].mean_feasible_objective = f64::NAN;
+    }
+    let message = ToWorker::Run {
+        epoch: 3,
+        runner: Box::new(r.clone()),
+        vehicles: Box::new(vehicles()),
+    };
+    let back: ToWorker = from_js(to_js(&message).unwrap()).unwrap();
+    let ToWorker::Run {
+        epoch,
+        runner,
+        vehicles: v,
+    } = back
+    else {
+        panic!("not a Run");
+    };
+    assert_eq!(epoch, 3);
+    assert!(runner.history()[1].mean_feasible_objective.is_nan());
+    assert_eq!(runner.history()[0], r.history()[0]);
+    assert_eq!(*v, vehicles());
+    // The rest of the run, from the copy and from the original, is the same.
+    let (mut a, mut b) = (*runner, r);
+    while a.slice(&p, 8.0, &mut clock(1.0)) > 0 {}
+    while b.slice(&p, 8.0, &mut clock(1.0)) > 0 {}
+    assert_eq!(a.best(), b.best());
+    assert_eq!(a.run.generation(), 5);
+}
+
+async fn sleep_ms(ms: i32) {
+    let p = js_sys::Promise::new(&mut |resolve, _| {
+        web_sys::window()
+            .unwrap()
+            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms)
+            .unwrap();
+    });
+    wasm_bindgen_futures::JsFuture::from(p).await.unwrap();
+}
+
+#[wasm_bindgen_test]
+async fn the_worker_runs_the_hump_problem_as_this_thread_would() {
+    let plan = PanelInput {
+        population: "6".into(),
+        generations: "4".into(),
+        ..input()
+    }
+    .plan(30.0, 5.88)
+    .unwrap();
+    let v = vehicles();
+    let problem = HumpProblem::new(
+        plan.problem.clone(),
+        Evaluator::new(&v.car).unwrap(),
+        Evaluator::new(&v.truck).unwrap(),
+    )
+    .unwrap();
+    let start = SliceRunner::start(&plan, &problem, 5).unwrap();
+    let mut here = start.clone();
+    while here.slice(&problem, 8.0, &mut clock(1.0)) > 0 {}
+
+    let got: Rc<RefCell<Vec<FromWorker>>> = Rc::default();
+    let errors: Rc<RefCell<Vec<String>>> = Rc::default();
+    let link = {
+        let (got, errors) = (got.clone(), errors.clone());
+        WorkerLink::spawn(
+            move |m| got.borrow_mut().push(m),
+            move |e| errors.borrow_mut().push(e),
+        )
+        .unwrap()
+    };
+    link.send(&ToWorker::Run {
+        epoch: 1,
+        runner: Box::new(start),
+        vehicles: Box::new(v),
+    })
+    .unwrap();
+    let mut last = None;
+    for _ in 0..400 {
+        sleep_ms(50).await;
+        assert!(errors.borrow().is_empty(), "worker: {:?}", errors.borrow());
+        if let Some(FromWorker::Snapshot { epoch, runner }) = got.borrow().last() {
+            assert_eq!(*epoch, 1);
+            if runner.status != RunStatus::Running {
+                last = Some(runner.clone());
+            }
+        }
+        if last.is_some() {
+            break;
+        }
+    }
+    let worker = last.expect("the worker finished within 20 s");
+    assert_eq!(worker.status, RunStatus::Finished);
+    assert_eq!(worker.run, here.run);
+}

@@ -8,13 +8,15 @@
 //!
 //! Layout: [`state`] (the serde design, URL codec), `dom` (DOM helpers), `app` (the page's
 //! state machine and drawing), [`coeffs`] (the draggable bar chart of the coefficients),
-//! [`optimize`] (the optimize panel: weights, GA/DE, slices per frame, convergence chart).
+//! [`optimize`] (the optimize panel: weights, GA/DE, convergence chart), [`worker`] (the Web
+//! Worker that runs the optimizer: the same module instantiated a second time).
 
 mod app;
 pub mod coeffs;
 mod dom;
 pub mod optimize;
 pub mod state;
+pub mod worker;
 
 use wasm_bindgen::prelude::*;
 

@@ -3,10 +3,14 @@
 //! Resume; progress, a convergence chart, the best hump so far beside the standard hump, and
 //! "use this design", which puts the result into the sliders.
 //!
-//! The page stays responsive while a run goes on: [`SliceRunner::slice`] does generations until
-//! a time budget (8 ms) is spent (at least one, even when one generation takes longer), and the
-//! panel runs one slice per animation frame. The clock (`performance.now()`) is read here only;
-//! the optimizer core never reads it.
+//! The page stays responsive while a run goes on: the run goes to a Web Worker
+//! ([`super::worker`]: the same wasm module instantiated a second time), which computes with a
+//! whole core in chunks of [`super::worker::CHUNK_MS`] and posts the run back after each; the
+//! page only shows the snapshots (charts not redrawn while the user is dragging or typing).
+//! Where a worker cannot start, the page runs the same [`SliceRunner`] itself, one slice per
+//! animation frame: [`SliceRunner::slice`] does generations until a time budget (8 ms) is spent
+//! (at least one, even when one generation takes longer). The clock (`performance.now()`) is
+//! read here only; the optimizer core never reads it.
 //!
 //! The panel's settings (not a run) are part of the design ([`OptimizeSettings`] in
 //! [`super::state::Design`]), so the link and localStorage keep them: every edit that checks
@@ -26,6 +30,8 @@ use wasm_bindgen::JsCast;
 use web_sys::{HtmlButtonElement, HtmlCanvasElement, HtmlInputElement};
 
 use super::dom::{self, by_id, set_hidden, set_text};
+use super::state::Vehicles;
+use super::worker::{FromWorker, ToWorker, WorkerLink};
 use crate::chart::convergence::{draw_convergence, Convergence};
 use crate::chart::{self, ProfileOverlays};
 use crate::metrics::Evaluator;
@@ -539,7 +545,8 @@ impl PanelInput {
 }
 
 /// Where a run is.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RunStatus {
     /// Generations are being run slice by slice.
     Running,
@@ -566,8 +573,12 @@ pub struct Progress {
     pub remaining_ms: Option<f64>,
 }
 
-/// A run advanced in time-boxed slices.
-#[derive(Clone, Debug, PartialEq)]
+/// A run advanced in time-boxed slices (by the page's worker, or by the page itself).
+///
+/// Serialisable, state and timing together, as the worker posts it to the page; the clock
+/// reading of the last slice is not kept (each thread has its own `performance.now()` origin),
+/// so a runner that crosses over starts timing afresh at its next slice.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SliceRunner {
     /// The run: problem settings, optimizer settings and state (serialisable).
     pub run: SavedRun,
@@ -575,6 +586,7 @@ pub struct SliceRunner {
     pub status: RunStatus,
     elapsed_ms: f64,
     timed_generations: usize,
+    #[serde(skip)]
     last_tick: Option<f64>,
 }
 
@@ -732,9 +744,30 @@ pub fn profile_of(x: &[f64]) -> Option<Profile> {
 // ---------------------------------------------------------------- the page
 
 struct Panel {
+    /// The run as the page knows it: its own (slices) or the worker's last snapshot.
     runner: Option<SliceRunner>,
+    /// The problem, for slices on this thread.
     problem: Option<HumpProblem>,
+    /// The vehicles of the run, for the worker.
+    vehicles: Option<Vehicles>,
     frame_pending: bool,
+    worker: Engine,
+    /// Tag of the run the worker was last given.
+    epoch: u32,
+    /// Stop was sent for run `epoch`: its running snapshots still in flight show as stopped.
+    stop_sent: bool,
+    /// A snapshot arrived while the user was busy and the charts have not shown it yet.
+    charts_stale: bool,
+}
+
+/// Where runs are computed.
+enum Engine {
+    /// No run has asked for the worker yet.
+    NotStarted,
+    /// The worker is up.
+    Worker(WorkerLink),
+    /// The worker could not start or died (why): runs go in slices on the page's thread.
+    Page(String),
 }
 
 /// The animation-frame callback that runs a slice.
@@ -833,7 +866,12 @@ pub fn mount() {
         *c.borrow_mut() = Some(Panel {
             runner: None,
             problem: None,
+            vehicles: None,
             frame_pending: false,
+            worker: Engine::NotStarted,
+            epoch: 0,
+            stop_sent: false,
+            charts_stale: false,
         })
     });
     SLICE_CB.with(|c| {
@@ -968,6 +1006,16 @@ fn on_form_change() {
     clear_errors();
 }
 
+/// A JS error as text.
+fn js_text(e: &JsValue) -> String {
+    e.as_string()
+        .or_else(|| {
+            e.dyn_ref::<js_sys::Error>()
+                .map(|e| String::from(e.message()))
+        })
+        .unwrap_or_else(|| format!("{e:?}"))
+}
+
 fn draw_seed() -> Result<u64, String> {
     // Nine digits: short enough to type in again, and a run is repeatable from any seed.
     getrandom::u64()
@@ -1031,7 +1079,8 @@ impl Panel {
                 );
                 self.problem = Some(problem);
                 self.runner = Some(runner);
-                self.schedule();
+                self.vehicles = Some(design.vehicles.clone());
+                self.launch();
             }
             Err(e) => say(&format!("The run could not start: {e}")),
         }
@@ -1041,6 +1090,11 @@ impl Panel {
     fn stop(&mut self) {
         if let Some(r) = &mut self.runner {
             r.stop();
+        }
+        if let Engine::Worker(link) = &self.worker {
+            if link.send(&ToWorker::Stop { epoch: self.epoch }).is_ok() {
+                self.stop_sent = true;
+            }
         }
         self.draw();
     }
@@ -1063,8 +1117,101 @@ impl Panel {
         if let Some(r) = &mut self.runner {
             clear_errors();
             match r.resume(Some(limit)) {
-                Ok(()) => self.schedule(),
+                Ok(()) => self.launch(),
                 Err(e) => say(&format!("Cannot resume: {e}.")),
+            }
+        }
+        self.draw();
+    }
+
+    /// Hands the (running) run to the worker, starting it on first use; where there is no
+    /// worker, runs it in slices here.
+    fn launch(&mut self) {
+        if matches!(self.worker, Engine::NotStarted) {
+            self.worker = match WorkerLink::spawn(
+                |m| {
+                    with_panel(|p| p.on_worker_message(m));
+                },
+                |e| {
+                    with_panel(|p| p.on_worker_error(e));
+                },
+            ) {
+                Ok(link) => Engine::Worker(link),
+                Err(e) => Engine::Page(js_text(&e)),
+            };
+        }
+        let (Some(runner), Some(vehicles)) = (&self.runner, &self.vehicles) else {
+            return;
+        };
+        if runner.status != RunStatus::Running {
+            return;
+        }
+        if let Engine::Worker(link) = &self.worker {
+            let epoch = self.epoch.wrapping_add(1);
+            let sent = link.send(&ToWorker::Run {
+                epoch,
+                runner: Box::new(runner.clone()),
+                vehicles: Box::new(vehicles.clone()),
+            });
+            match sent {
+                Ok(()) => {
+                    self.epoch = epoch;
+                    self.stop_sent = false;
+                    return;
+                }
+                Err(e) => self.worker = Engine::Page(js_text(&e)),
+            }
+        }
+        self.schedule();
+    }
+
+    fn on_worker_message(&mut self, message: FromWorker) {
+        match message {
+            FromWorker::Snapshot { epoch, mut runner } if epoch == self.epoch => {
+                if self.stop_sent && runner.status == RunStatus::Running {
+                    runner.stop();
+                }
+                if let RunStatus::Failed(e) = &runner.status {
+                    say(&format!("The run stopped: {e}"));
+                }
+                let running = runner.status == RunStatus::Running;
+                self.runner = Some(*runner);
+                let busy =
+                    dom::now_ms() - LAST_INPUT_MS.with(std::cell::Cell::get) < YIELD_TO_INPUT_MS;
+                if running && busy {
+                    // The user is dragging or typing: the status line only; the charts at the
+                    // next snapshot.
+                    self.charts_stale = true;
+                    self.draw_controls();
+                } else {
+                    self.draw();
+                }
+            }
+            FromWorker::Refused { epoch, message } if epoch == self.epoch => {
+                if let Some(r) = &mut self.runner {
+                    r.status = RunStatus::Failed(message.clone());
+                }
+                say(&format!("The run could not start: {message}"));
+                self.draw();
+            }
+            // A run that has been replaced.
+            _ => {}
+        }
+    }
+
+    /// The worker died: the run goes on here from its last snapshot.
+    fn on_worker_error(&mut self, error: String) {
+        self.worker = Engine::Page(error.clone());
+        if let Some(r) = &mut self.runner {
+            if self.stop_sent && r.status == RunStatus::Running {
+                r.stop();
+            }
+            if r.status == RunStatus::Running {
+                say(&format!(
+                    "The optimizer's worker stopped ({error}); the run goes on in the page, \
+                     more slowly."
+                ));
+                self.schedule();
             }
         }
         self.draw();
@@ -1106,7 +1253,16 @@ impl Panel {
         }
     }
 
-    fn draw(&self) {
+    fn draw(&mut self) {
+        self.draw_controls();
+        self.charts_stale = false;
+        if let Err(e) = self.draw_charts() {
+            say(&format!("Drawing failed: {e}"));
+        }
+    }
+
+    /// The buttons, the progress bar and the status lines (not the charts).
+    fn draw_controls(&self) {
         let runner = self.runner.as_ref();
         let status = runner.map(|r| r.status.clone());
         set_disabled("opt-stop", status != Some(RunStatus::Running));
@@ -1115,10 +1271,17 @@ impl Panel {
             !matches!(status, Some(RunStatus::Stopped | RunStatus::Finished)),
         );
         set_disabled("opt-use", runner.and_then(|r| r.best()).is_none());
-        self.draw_progress();
-        if let Err(e) = self.draw_charts() {
-            say(&format!("Drawing failed: {e}"));
+        if let Some(status) = by_id::<web_sys::HtmlElement>("opt-status") {
+            let (engine, why) = match &self.worker {
+                Engine::Worker(_) => ("worker", ""),
+                Engine::NotStarted => ("page", ""),
+                Engine::Page(why) => ("page", why.as_str()),
+            };
+            let _ = status.dataset().set("engine", engine);
+            // Why the worker is not used, for whoever inspects the page.
+            let _ = status.dataset().set("workerError", why);
         }
+        self.draw_progress();
     }
 
     fn draw_progress(&self) {
@@ -1233,6 +1396,9 @@ pub struct GaBenchReport {
     pub evaluation_us: f64,
     /// The best objective found, m/s².
     pub best_objective: f64,
+    /// One snapshot of the finished run as the worker posts it: converted to a JS value and
+    /// back (the worker does the one, the page the other, after every chunk), ms (mean of 10).
+    pub snapshot_ms: f64,
 }
 
 /// The benchmark behind `window.humpBenchGa(generations)`: the paper's GA (NIND 30, GGAP 0.9,
@@ -1265,12 +1431,36 @@ pub fn bench_ga(generations: usize) -> Result<GaBenchReport, String> {
     let state = ga.init(&problem, 1).map_err(|e| e.to_string())?;
     let state = run(&ga, &problem, state, &mut []).map_err(|e| e.to_string())?;
     let seconds = (dom::now_ms() - t) / 1e3;
+    let best_objective = ga.best(&state).objective;
+    let evaluations = state.evaluations;
+    let runner = SliceRunner::from_run(SavedRun {
+        version: 1,
+        problem: HumpSettings::default(),
+        run: crate::optim::saved::RunState::Ga {
+            settings: GaSettings {
+                maxgen: generations,
+                ..GaSettings::default()
+            },
+            state,
+        },
+    });
+    let message = super::worker::FromWorker::Snapshot {
+        epoch: 0,
+        runner: Box::new(runner),
+    };
+    let t = dom::now_ms();
+    for _ in 0..10 {
+        let value = super::worker::to_js(&message).map_err(|e| js_text(&e))?;
+        super::worker::from_js::<super::worker::FromWorker>(value)?;
+    }
+    let snapshot_ms = (dom::now_ms() - t) / 10.0;
     Ok(GaBenchReport {
         generations,
-        evaluations: state.evaluations,
+        evaluations,
         seconds,
-        evaluations_per_s: state.evaluations as f64 / seconds,
+        evaluations_per_s: evaluations as f64 / seconds,
         evaluation_us,
-        best_objective: ga.best(&state).objective,
+        best_objective,
+        snapshot_ms,
     })
 }

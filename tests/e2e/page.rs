@@ -121,6 +121,14 @@ impl Run<'_> {
         let optimizer = self.optimizer_settings_kept().await;
         self.record("the optimize panel's settings survive a reload", optimizer)
             .await;
+        let worker = self.optimizer_in_a_worker().await;
+        self.record(
+            "the optimizer runs in a worker: the page repaints during a run, Stop/Resume gives \
+             the uninterrupted result, \"use this design\" sets the sliders",
+            worker,
+        )
+        .await;
+        self.shot("07-optimized").await;
         self.shot("99-final").await;
     }
 
@@ -553,6 +561,152 @@ impl Run<'_> {
             problems.push("the DE fields are hidden after the reload".into());
         }
         join(problems)
+    }
+
+    async fn optimizer_in_a_worker(&self) -> Step {
+        const STRAIGHT: &str = "120";
+        for (id, value) in [
+            ("opt-case", "1"),
+            ("opt-algorithm", "ga"),
+            ("opt-population", "30"),
+            ("opt-generations", STRAIGHT),
+            ("opt-seed", "7"),
+        ] {
+            self.set_value(id, value, &["input", "change"]).await?;
+        }
+        // The uninterrupted run.
+        self.click("opt-start").await?;
+        let (engine, text) = self.wait_run_state("finished").await?;
+        let best = self.text("opt-best").await?;
+        say(&format!(
+            "e2e:       straight run ({engine}): {text}; {best}"
+        ));
+        let mut problems = Vec::new();
+        if engine != "worker" {
+            let why = self
+                .browser
+                .js(
+                    "why no worker",
+                    "return document.getElementById('opt-status').dataset.workerError || '';",
+                    vec![],
+                )
+                .await?;
+            problems.push(format!(
+                "the run went on the page's thread, not a worker ({why})"
+            ));
+        }
+        // The same run again, with an input while it runs, stopped and resumed.
+        self.click("opt-start").await?;
+        self.browser
+            .wait_until(
+                "the second run to pass generation 10",
+                "const m = /^running .*generation (\\d+)/\
+                   .exec(document.getElementById('opt-status').textContent);\
+                 return m && Number(m[1]) >= 10 ? m[1] : null;",
+                vec![],
+                MAX_WAIT,
+            )
+            .await?;
+        let sweep = self.canvas("sweep-chart").await?;
+        let a1 = self.range("a1").await?;
+        let target = if a1.value > a1.min + 1.0 {
+            a1.min + 0.5
+        } else {
+            a1.max - 0.5
+        };
+        let ms = self
+            .browser
+            .js_async(
+                "an a1 input during the run, until two frames later",
+                "const [v, done] = arguments;\
+                 const el = document.getElementById('a1');\
+                 const t0 = performance.now();\
+                 el.value = String(v);\
+                 el.dispatchEvent(new Event('input', { bubbles: true }));\
+                 requestAnimationFrame(() => requestAnimationFrame(() =>\
+                   done(performance.now() - t0)));",
+                vec![json!(target)],
+            )
+            .await?;
+        let ms = ms.as_f64().unwrap_or(f64::NAN);
+        let running = self.text("opt-status").await?;
+        say(&format!(
+            "e2e:       a1 input during the run: two frames later after {ms:.1} ms; {running}"
+        ));
+        if self.canvas("sweep-chart").await? == sweep {
+            problems.push("an a1 input during the run did not repaint the sweep chart".into());
+        }
+        // Generous: the page's own repaint is some tens of ms; a run on the page's thread
+        // would hold the frame for the whole run.
+        if ms.is_nan() || ms >= 1000.0 {
+            problems.push(format!(
+                "an a1 input during the run took {ms:.0} ms to show"
+            ));
+        }
+        self.click("opt-stop").await?;
+        self.wait_run_state("stopped").await?;
+        // The worker stops after the chunk it is in (150 ms) and then sends the run as it
+        // stopped: from then on nothing moves.
+        tokio::time::sleep(Duration::from_millis(400)).await;
+        let stopped = self.text("opt-status").await?;
+        tokio::time::sleep(Duration::from_millis(500)).await;
+        let later = self.text("opt-status").await?;
+        say(&format!("e2e:       stopped: {stopped}"));
+        if !later.starts_with("stopped") || later.split(',').next() != stopped.split(',').next() {
+            problems.push(format!(
+                "the run went on after Stop: {stopped:?}, 500 ms later {later:?}"
+            ));
+        }
+        self.click("opt-resume").await?;
+        let (_, text) = self.wait_run_state("finished").await?;
+        let resumed = self.text("opt-best").await?;
+        say(&format!("e2e:       resumed: {text}; {resumed}"));
+        if resumed != best {
+            problems.push(format!(
+                "stopped and resumed, the run ends at {resumed:?}, uninterrupted at {best:?}"
+            ));
+        }
+        // "Use this design": a1 takes the best's a1 (cm).
+        self.click("opt-use").await?;
+        self.browser.two_frames().await?;
+        let a1 = self.value("a1").await?;
+        let want = best
+            .strip_prefix("Best: a1 = ")
+            .and_then(|t| t.split(' ').next())
+            .and_then(|t| t.parse::<f64>().ok());
+        match (want, a1.parse::<f64>()) {
+            (Some(w), Ok(got)) if (w - got).abs() < 0.011 => {}
+            _ => problems.push(format!(
+                "after \"use this design\" a1 is {a1:?}; the best is {best:?}"
+            )),
+        }
+        join(problems)
+    }
+
+    /// Waits until `#opt-status` starts with `state`; returns `data-engine` and the text.
+    async fn wait_run_state(&self, state: &str) -> Step<(String, String)> {
+        let v = self
+            .browser
+            .wait_until(
+                &format!("the run to be {state}"),
+                "const el = document.getElementById('opt-status');\
+                 const t = el.textContent.trim();\
+                 if (/^failed/.test(t)) return [el.dataset.engine || '', t];\
+                 return t.startsWith(arguments[0]) ? [el.dataset.engine || '', t] : null;",
+                vec![json!(state)],
+                MAX_WAIT,
+            )
+            .await?;
+        match v.as_array().map(|a| a.as_slice()) {
+            Some([engine, text]) => {
+                let text = text.as_str().unwrap_or_default().to_string();
+                if !text.starts_with(state) {
+                    return Err(format!("expected the run {state}, it says {text:?}"));
+                }
+                Ok((engine.as_str().unwrap_or_default().to_string(), text))
+            }
+            _ => Err(format!("unexpected status {v}")),
+        }
     }
 
     // --- page helpers --------------------------------------------------------------------

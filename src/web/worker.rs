@@ -1,0 +1,304 @@
+//! The optimizer's Web Worker: the run goes on in a second thread with a whole core, and the
+//! page's thread keeps its frames for the user.
+//!
+//! One wasm module, two instances. The page starts a module worker from a few lines of script
+//! (a `Blob`) that import this module's own wasm-bindgen glue (its URL from `import.meta.url`),
+//! posts it the page's compiled `WebAssembly.Module`, and the worker instantiates it with
+//! `initSync` and calls [`hump_worker`]. So there is no second build target, nothing more to
+//! download and nothing to keep in step: the worker runs exactly the page's code.
+//!
+//! The protocol ([`ToWorker`], [`FromWorker`]; JS values through serde-wasm-bindgen, which
+//! keeps a NaN a NaN and the generator's 128-bit position a `BigInt`):
+//!
+//! ```text
+//! page                                   worker
+//! Run { epoch, runner, vehicles }  ───▶  builds the problem, runs chunks of CHUNK_MS
+//!                                  ◀───  Snapshot { epoch, runner }   after every chunk
+//! Stop { epoch }                   ───▶  stops after the chunk it is in
+//!                                  ◀───  Snapshot { epoch, runner }   status Stopped
+//! ```
+//!
+//! A run is the panel's [`SliceRunner`], state and all, so a snapshot is a complete run: the
+//! page shows it, "use this design" reads its best, and Resume posts it back as the next `Run`
+//! (with a new epoch; snapshots of an older epoch are ignored). Between chunks the worker
+//! yields to its event loop through a `MessageChannel` (a message, not a timer, so no clamping),
+//! which is when it hears Stop.
+
+use std::cell::RefCell;
+
+use serde::{Deserialize, Serialize};
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{
+    Blob, BlobPropertyBag, DedicatedWorkerGlobalScope, MessageChannel, MessageEvent, Url, Worker,
+    WorkerOptions, WorkerType,
+};
+
+use super::optimize::{RunStatus, SliceRunner};
+use super::state::Vehicles;
+use crate::metrics::Evaluator;
+use crate::optim::objective::HumpProblem;
+
+/// Time the worker computes before it posts a snapshot and yields, ms. Sets how often the
+/// charts can change (about 7 times a second) and how long Stop can take.
+pub const CHUNK_MS: f64 = 150.0;
+
+/// A message to the worker.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ToWorker {
+    /// Run `runner` (status Running) for the `vehicles`; replaces any run the worker has.
+    Run {
+        /// Tag of this run, echoed in its snapshots.
+        epoch: u32,
+        /// The run (fresh from [`SliceRunner::start`], or resumed).
+        runner: Box<SliceRunner>,
+        /// The car and the truck the problem is built for.
+        vehicles: Box<Vehicles>,
+    },
+    /// Stop run `epoch` after the current chunk (answered by a last snapshot).
+    Stop {
+        /// The run to stop.
+        epoch: u32,
+    },
+}
+
+/// A message from the worker.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FromWorker {
+    /// The whole run after a chunk (or after Stop).
+    Snapshot {
+        /// The run's tag.
+        epoch: u32,
+        /// The run.
+        runner: Box<SliceRunner>,
+    },
+    /// Run `epoch` could not start (its vehicles or settings were refused).
+    Refused {
+        /// The run's tag.
+        epoch: u32,
+        /// Why.
+        message: String,
+    },
+}
+
+/// A message as the JS value posted (serde-wasm-bindgen, 64- and 128-bit integers as `BigInt`).
+pub fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
+    let s = serde_wasm_bindgen::Serializer::new().serialize_large_number_types_as_bigints(true);
+    value
+        .serialize(&s)
+        .map_err(|e| JsValue::from_str(&e.to_string()))
+}
+
+/// A message back from the JS value received.
+pub fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue) -> Result<T, String> {
+    serde_wasm_bindgen::from_value(value).map_err(|e| e.to_string())
+}
+
+// ---------------------------------------------------------------- the worker's side
+
+struct WorkerRun {
+    epoch: u32,
+    runner: SliceRunner,
+    problem: HumpProblem,
+}
+
+thread_local! {
+    static RUN: RefCell<Option<WorkerRun>> = const { RefCell::new(None) };
+    /// The channel whose port 2 pings port 1 to run the next chunk.
+    static TICK: RefCell<Option<MessageChannel>> = const { RefCell::new(None) };
+}
+
+/// `performance.now()` of whichever global this runs in (window or worker).
+fn now_ms() -> f64 {
+    js_sys::Reflect::get(&js_sys::global(), &JsValue::from_str("performance"))
+        .ok()
+        .and_then(|p| p.dyn_into::<web_sys::Performance>().ok())
+        .map_or(0.0, |p| p.now())
+}
+
+fn scope() -> Option<DedicatedWorkerGlobalScope> {
+    js_sys::global().dyn_into().ok()
+}
+
+fn post(message: &FromWorker) {
+    if let (Some(scope), Ok(value)) = (scope(), to_js(message)) {
+        let _ = scope.post_message(&value);
+    }
+}
+
+fn ping() {
+    TICK.with(|t| {
+        if let Some(channel) = t.borrow().as_ref() {
+            let _ = channel.port2().post_message(&JsValue::NULL);
+        }
+    });
+}
+
+/// The worker's entry point (called by the worker's script once the module is instantiated):
+/// listens for [`ToWorker`] messages.
+#[wasm_bindgen(js_name = humpWorker)]
+pub fn hump_worker() -> Result<(), JsValue> {
+    let scope = scope().ok_or("humpWorker runs in a dedicated worker only")?;
+    let channel = MessageChannel::new()?;
+    let tick = Closure::<dyn FnMut(MessageEvent)>::new(|_: MessageEvent| chunk());
+    channel
+        .port1()
+        .set_onmessage(Some(tick.as_ref().unchecked_ref()));
+    tick.forget();
+    TICK.with(|t| *t.borrow_mut() = Some(channel));
+    let on_message = Closure::<dyn FnMut(MessageEvent)>::new(|e: MessageEvent| {
+        if let Ok(request) = from_js::<ToWorker>(e.data()) {
+            on_request(request);
+        }
+    });
+    scope.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    on_message.forget();
+    Ok(())
+}
+
+fn on_request(request: ToWorker) {
+    match request {
+        ToWorker::Run {
+            epoch,
+            runner,
+            vehicles,
+        } => {
+            let problem = Evaluator::new(&vehicles.car)
+                .and_then(|car| Ok((car, Evaluator::new(&vehicles.truck)?)))
+                .and_then(|(car, truck)| HumpProblem::new(runner.run.problem.clone(), car, truck));
+            match problem {
+                Ok(problem) => {
+                    RUN.with(|r| {
+                        *r.borrow_mut() = Some(WorkerRun {
+                            epoch,
+                            runner: *runner,
+                            problem,
+                        })
+                    });
+                    ping();
+                }
+                Err(e) => post(&FromWorker::Refused {
+                    epoch,
+                    message: e.to_string(),
+                }),
+            }
+        }
+        ToWorker::Stop { epoch } => RUN.with(|r| {
+            if let Some(run) = r.borrow_mut().as_mut().filter(|run| run.epoch == epoch) {
+                run.runner.stop();
+                post(&FromWorker::Snapshot {
+                    epoch,
+                    runner: Box::new(run.runner.clone()),
+                });
+            }
+        }),
+    }
+}
+
+/// One chunk of the run, a snapshot, and the next chunk queued while it still runs.
+fn chunk() {
+    let more = RUN.with(|r| {
+        let mut guard = r.borrow_mut();
+        let Some(run) = guard.as_mut() else {
+            return false;
+        };
+        if run.runner.status != RunStatus::Running {
+            return false;
+        }
+        run.runner.slice(&run.problem, CHUNK_MS, &mut now_ms);
+        post(&FromWorker::Snapshot {
+            epoch: run.epoch,
+            runner: Box::new(run.runner.clone()),
+        });
+        run.runner.status == RunStatus::Running
+    });
+    if more {
+        ping();
+    }
+}
+
+// ---------------------------------------------------------------- the page's side
+
+#[wasm_bindgen]
+extern "C" {
+    /// `import.meta` of the wasm-bindgen glue module.
+    type ImportMeta;
+    #[wasm_bindgen(thread_local_v2, js_namespace = import, js_name = meta)]
+    static IMPORT_META: ImportMeta;
+    #[wasm_bindgen(method, getter)]
+    fn url(this: &ImportMeta) -> String;
+}
+
+/// The page's end of the worker.
+pub struct WorkerLink {
+    worker: Worker,
+    _on_message: Closure<dyn FnMut(MessageEvent)>,
+    _on_error: Closure<dyn FnMut(web_sys::Event)>,
+}
+
+impl WorkerLink {
+    /// Starts the worker. `on_message` hears its messages; `on_error` hears that it died
+    /// (failed to load, or panicked), with a description.
+    pub fn spawn(
+        mut on_message: impl FnMut(FromWorker) + 'static,
+        mut on_error: impl FnMut(String) + 'static,
+    ) -> Result<WorkerLink, JsValue> {
+        let glue = IMPORT_META.with(ImportMeta::url);
+        let glue = serde_json::to_string(&glue).map_err(|e| JsValue::from_str(&e.to_string()))?;
+        // The first message is the module; after it, humpWorker's listener takes over (both
+        // run in one task, so no message can slip in between).
+        let script = format!(
+            "import {{ initSync, humpWorker }} from {glue};\n\
+             self.onmessage = (e) => {{ initSync({{ module: e.data }}); humpWorker(); }};\n"
+        );
+        let parts = js_sys::Array::of1(&JsValue::from_str(&script));
+        let options = BlobPropertyBag::new();
+        options.set_type("text/javascript");
+        let blob = Blob::new_with_str_sequence_and_options(&parts, &options)?;
+        let url = Url::create_object_url_with_blob(&blob)?;
+        let worker_options = WorkerOptions::new();
+        worker_options.set_type(WorkerType::Module);
+        worker_options.set_name("hump optimizer");
+        let worker = Worker::new_with_options(&url, &worker_options);
+        // The worker has fetched its script once it runs; the URL may go at once.
+        let _ = Url::revoke_object_url(&url);
+        let worker = worker?;
+        let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| {
+            match from_js::<FromWorker>(e.data()) {
+                Ok(m) => on_message(m),
+                Err(e) => web_sys::console::warn_1(&JsValue::from_str(&format!(
+                    "optimizer worker: unreadable message: {e}"
+                ))),
+            }
+        });
+        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        let on_error = Closure::<dyn FnMut(web_sys::Event)>::new(move |e: web_sys::Event| {
+            let text = e
+                .dyn_ref::<web_sys::ErrorEvent>()
+                .map(web_sys::ErrorEvent::message)
+                .filter(|m| !m.is_empty())
+                .unwrap_or_else(|| "the worker could not start".into());
+            on_error(text);
+        });
+        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+        worker.post_message(&wasm_bindgen::module())?;
+        Ok(WorkerLink {
+            worker,
+            _on_message: on_message,
+            _on_error: on_error,
+        })
+    }
+
+    /// Posts a message to the worker.
+    pub fn send(&self, message: &ToWorker) -> Result<(), JsValue> {
+        self.worker.post_message(&to_js(message)?)
+    }
+}
+
+impl Drop for WorkerLink {
+    fn drop(&mut self) {
+        self.worker.terminate();
+    }
+}
