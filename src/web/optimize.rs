@@ -5,8 +5,9 @@
 //!
 //! The page stays responsive while a run goes on: the run goes to a Web Worker
 //! ([`super::worker`]: the same wasm module instantiated a second time), which computes with a
-//! whole core in chunks of [`super::worker::CHUNK_MS`] and posts the run back after each; the
-//! page only shows the snapshots (charts not redrawn while the user is dragging or typing).
+//! whole core and posts the run back every [`super::worker::SNAPSHOT_MS`]; the page only shows
+//! the snapshots. While the user drags or types, the worker pauses ([`YIELD_TO_INPUT_MS`] after
+//! the last input event) and the charts are not redrawn, so the page's repaint has the machine.
 //! Where a worker cannot start, the page runs the same [`SliceRunner`] itself, one slice per
 //! animation frame: [`SliceRunner::slice`] does generations until a time budget (8 ms) is spent
 //! (at least one, even when one generation takes longer). The clock (`performance.now()`) is
@@ -778,10 +779,26 @@ thread_local! {
     static SLICE_CB: RefCell<Option<FrameCallback>> = const { RefCell::new(None) };
     /// `performance.now()` of the last input event or drag on the page.
     static LAST_INPUT_MS: std::cell::Cell<f64> = const { std::cell::Cell::new(f64::NEG_INFINITY) };
+    /// `performance.now()` when the worker was last told to pause for input.
+    static LAST_YIELD_SENT_MS: std::cell::Cell<f64> = const { std::cell::Cell::new(f64::NEG_INFINITY) };
 }
 
 fn note_input() {
-    LAST_INPUT_MS.with(|c| c.set(dom::now_ms()));
+    let now = dom::now_ms();
+    LAST_INPUT_MS.with(|c| c.set(now));
+    // Tell a running worker to pause; once per third of the pause is enough.
+    if now - LAST_YIELD_SENT_MS.with(std::cell::Cell::get) > YIELD_TO_INPUT_MS / 3.0 {
+        LAST_YIELD_SENT_MS.with(|c| c.set(now));
+        with_panel(|p| {
+            if let (Engine::Worker(link), Some(r)) = (&p.worker, &p.runner) {
+                if r.status == RunStatus::Running {
+                    let _ = link.send(&ToWorker::YieldToInput {
+                        ms: YIELD_TO_INPUT_MS,
+                    });
+                }
+            }
+        });
+    }
 }
 
 fn with_panel<R>(f: impl FnOnce(&mut Panel) -> R) -> Option<R> {
@@ -1397,7 +1414,7 @@ pub struct GaBenchReport {
     /// The best objective found, m/s².
     pub best_objective: f64,
     /// One snapshot of the finished run as the worker posts it: converted to a JS value and
-    /// back (the worker does the one, the page the other, after every chunk), ms (mean of 10).
+    /// back (the worker does the one, the page the other, every worker::SNAPSHOT_MS), ms (mean of 10).
     pub snapshot_ms: f64,
 }
 

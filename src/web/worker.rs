@@ -12,17 +12,24 @@
 //!
 //! ```text
 //! page                                   worker
-//! Run { epoch, runner, vehicles }  ───▶  builds the problem, runs chunks of CHUNK_MS
-//!                                  ◀───  Snapshot { epoch, runner }   after every chunk
-//! Stop { epoch }                   ───▶  stops after the chunk it is in
+//! Run { epoch, runner, vehicles }  ───▶  builds the problem, runs slices of SLICE_MS
+//!                                  ◀───  Snapshot { epoch, runner }   every SNAPSHOT_MS
+//! YieldToInput { ms }              ───▶  computes nothing for ms (the user drags or types)
+//! Stop { epoch }                   ───▶  stops after the slice it is in
 //!                                  ◀───  Snapshot { epoch, runner }   status Stopped
 //! ```
 //!
 //! A run is the panel's [`SliceRunner`], state and all, so a snapshot is a complete run: the
 //! page shows it, "use this design" reads its best, and Resume posts it back as the next `Run`
-//! (with a new epoch; snapshots of an older epoch are ignored). Between chunks the worker
+//! (with a new epoch; snapshots of an older epoch are ignored). Between slices the worker
 //! yields to its event loop through a `MessageChannel` (a message, not a timer, so no clamping),
-//! which is when it hears Stop.
+//! which is when it hears Stop and YieldToInput.
+//!
+//! Why yield to input at all, with a core of its own: on a 2-core machine the page's repaint
+//! (its own thread plus the browser's raster threads) and the worker share two cores with
+//! everything else, and measured under load a drag during a run took twice as long to show as
+//! without one. Paused while the user drags, the worker leaves them the machine; the run goes on
+//! at full speed between drags.
 
 use std::cell::RefCell;
 
@@ -39,9 +46,14 @@ use super::state::Vehicles;
 use crate::metrics::Evaluator;
 use crate::optim::objective::HumpProblem;
 
-/// Time the worker computes before it posts a snapshot and yields, ms. Sets how often the
-/// charts can change (about 7 times a second) and how long Stop can take.
-pub const CHUNK_MS: f64 = 150.0;
+/// Time the worker computes before it yields to its event loop (to hear Stop or a pause), ms
+/// (at least one generation).
+pub const SLICE_MS: f64 = 20.0;
+
+/// Least time between two snapshots, ms: how often the page's charts can change (about 7
+/// times a second). A whole snapshot of a 1000-generation run costs about 3 ms to convert
+/// there and back, so this keeps that near 1 %.
+pub const SNAPSHOT_MS: f64 = 150.0;
 
 /// A message to the worker.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -56,10 +68,15 @@ pub enum ToWorker {
         /// The car and the truck the problem is built for.
         vehicles: Box<Vehicles>,
     },
-    /// Stop run `epoch` after the current chunk (answered by a last snapshot).
+    /// Stop run `epoch` after the current slice (answered by a last snapshot).
     Stop {
         /// The run to stop.
         epoch: u32,
+    },
+    /// The user is dragging or typing: compute nothing for `ms` from now.
+    YieldToInput {
+        /// How long, ms.
+        ms: f64,
     },
 }
 
@@ -102,12 +119,22 @@ struct WorkerRun {
     epoch: u32,
     runner: SliceRunner,
     problem: HumpProblem,
+    /// `now_ms()` of the last snapshot posted.
+    posted_ms: f64,
 }
+
+/// The worker's timer callback.
+type TimerCallback = Closure<dyn FnMut()>;
 
 thread_local! {
     static RUN: RefCell<Option<WorkerRun>> = const { RefCell::new(None) };
-    /// The channel whose port 2 pings port 1 to run the next chunk.
+    /// The channel whose port 2 pings port 1 to run the next slice.
     static TICK: RefCell<Option<MessageChannel>> = const { RefCell::new(None) };
+    /// Until when (`now_ms()`) the worker computes nothing: the user is busy.
+    static PAUSED_UNTIL: std::cell::Cell<f64> = const { std::cell::Cell::new(f64::NEG_INFINITY) };
+    /// A wake-up timer is set (for the end of a pause).
+    static WAKE_PENDING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static WAKE: RefCell<Option<TimerCallback>> = const { RefCell::new(None) };
 }
 
 /// `performance.now()` of whichever global this runs in (window or worker).
@@ -148,6 +175,12 @@ pub fn hump_worker() -> Result<(), JsValue> {
         .set_onmessage(Some(tick.as_ref().unchecked_ref()));
     tick.forget();
     TICK.with(|t| *t.borrow_mut() = Some(channel));
+    WAKE.with(|w| {
+        *w.borrow_mut() = Some(Closure::new(|| {
+            WAKE_PENDING.with(|p| p.set(false));
+            chunk();
+        }))
+    });
     let on_message = Closure::<dyn FnMut(MessageEvent)>::new(|e: MessageEvent| {
         if let Ok(request) = from_js::<ToWorker>(e.data()) {
             on_request(request);
@@ -175,6 +208,7 @@ fn on_request(request: ToWorker) {
                             epoch,
                             runner: *runner,
                             problem,
+                            posted_ms: f64::NEG_INFINITY,
                         })
                     });
                     ping();
@@ -194,11 +228,37 @@ fn on_request(request: ToWorker) {
                 });
             }
         }),
+        ToWorker::YieldToInput { ms } => {
+            PAUSED_UNTIL.with(|p| p.set(p.get().max(now_ms() + ms.clamp(0.0, 1000.0))));
+        }
     }
 }
 
-/// One chunk of the run, a snapshot, and the next chunk queued while it still runs.
+/// Calls [`chunk`] after `ms` (once: a wake-up already set stands).
+fn wake_after(ms: f64) {
+    if WAKE_PENDING.with(std::cell::Cell::get) {
+        return;
+    }
+    let global = js_sys::global();
+    let set = js_sys::Reflect::get(&global, &JsValue::from_str("setTimeout"))
+        .ok()
+        .and_then(|f| f.dyn_into::<js_sys::Function>().ok());
+    WAKE.with(|w| {
+        if let (Some(set), Some(cb)) = (set, w.borrow().as_ref()) {
+            if set
+                .call2(&global, cb.as_ref(), &JsValue::from_f64(ms.ceil()))
+                .is_ok()
+            {
+                WAKE_PENDING.with(|p| p.set(true));
+            }
+        }
+    });
+}
+
+/// One slice of the run (unless the user is busy), a snapshot when one is due, and the next
+/// slice queued while the run goes on.
 fn chunk() {
+    let paused_for = PAUSED_UNTIL.with(std::cell::Cell::get) - now_ms();
     let more = RUN.with(|r| {
         let mut guard = r.borrow_mut();
         let Some(run) = guard.as_mut() else {
@@ -207,14 +267,27 @@ fn chunk() {
         if run.runner.status != RunStatus::Running {
             return false;
         }
-        run.runner.slice(&run.problem, CHUNK_MS, &mut now_ms);
-        post(&FromWorker::Snapshot {
-            epoch: run.epoch,
-            runner: Box::new(run.runner.clone()),
-        });
-        run.runner.status == RunStatus::Running
+        if paused_for > 0.0 {
+            return true;
+        }
+        run.runner.slice(&run.problem, SLICE_MS, &mut now_ms);
+        let now = now_ms();
+        let running = run.runner.status == RunStatus::Running;
+        if !running || now - run.posted_ms >= SNAPSHOT_MS {
+            run.posted_ms = now;
+            post(&FromWorker::Snapshot {
+                epoch: run.epoch,
+                runner: Box::new(run.runner.clone()),
+            });
+        }
+        running
     });
-    if more {
+    if !more {
+        return;
+    }
+    if paused_for > 0.0 {
+        wake_after(paused_for);
+    } else {
         ping();
     }
 }

@@ -645,7 +645,7 @@ impl Run<'_> {
         }
         self.click("opt-stop").await?;
         self.wait_run_state("stopped").await?;
-        // The worker stops after the chunk it is in (150 ms) and then sends the run as it
+        // The worker stops after the slice it is in (20 ms) and then sends the run as it
         // stopped: from then on nothing moves.
         tokio::time::sleep(Duration::from_millis(400)).await;
         let stopped = self.text("opt-status").await?;
