@@ -12,7 +12,8 @@
 //!
 //! Layout: [`state`] (the serde design, URL codec), `dom` (DOM helpers), `app` (the page's
 //! state machine and drawing), [`coeffs`] (the draggable bar chart of the coefficients),
-//! [`optimize`] (the optimize panel: weights, GA/DE, slices per frame, convergence chart).
+//! [`optimize`] (the optimize panel: weights, GA/DE, convergence chart), [`worker`] (the Web
+//! Worker that runs the optimizer: the same module instantiated a second time).
 
 mod app;
 mod canvas;
@@ -20,6 +21,7 @@ pub mod coeffs;
 mod dom;
 pub mod optimize;
 pub mod state;
+pub mod worker;
 
 use wasm_bindgen::prelude::*;
 
@@ -82,7 +84,9 @@ fn run_bench_from_query() {
     });
 }
 
-/// Sets `window.humpBench(steps = 60, allViews = false)` for the browser benchmark driver.
+/// Sets `window.humpBench(steps = 60, allViews = false)` and
+/// `window.humpBenchGa(generations = 1000)` (see [`optimize::bench_ga`]; a promise of its
+/// report) for the browser benchmark driver.
 fn expose_bench() -> Result<(), JsValue> {
     let window = dom::window().ok_or("no window")?;
     let f =
@@ -94,6 +98,21 @@ fn expose_bench() -> Result<(), JsValue> {
             bench_promise(steps.min(10_000.0) as u32, all.is_truthy())
         });
     js_sys::Reflect::set(&window, &JsValue::from_str("humpBench"), f.as_ref())?;
+    f.forget();
+    let f = Closure::<dyn Fn(JsValue) -> js_sys::Promise>::new(|n: JsValue| {
+        let generations = n
+            .as_f64()
+            .filter(|v| v.is_finite() && *v >= 1.0)
+            .unwrap_or(1000.0)
+            .min(optimize::MAX_GENERATIONS as f64) as usize;
+        let result = optimize::bench_ga(generations)
+            .and_then(|r| serde_wasm_bindgen::to_value(&r).map_err(|e| e.to_string()));
+        match result {
+            Ok(v) => js_sys::Promise::resolve(&v),
+            Err(e) => js_sys::Promise::reject(&JsValue::from_str(&e)),
+        }
+    });
+    js_sys::Reflect::set(&window, &JsValue::from_str("humpBenchGa"), f.as_ref())?;
     f.forget();
     Ok(())
 }
