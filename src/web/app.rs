@@ -75,8 +75,9 @@ struct App {
     flights: Option<[Flights; 2]>,
     /// ISO 2631 comfort of the watched crossings.
     comforts: Option<[ComfortReport; 2]>,
-    /// The comfort table as last put into the page.
-    comfort_html: String,
+    /// The comfort table's cells as last put into the page (row-major, car then truck); empty
+    /// until the table is built.
+    comfort_cells: Vec<String>,
     /// A slider is being dragged (input events before its change event).
     slider_drag: bool,
     gauge: Option<GaugeFit>,
@@ -124,9 +125,6 @@ thread_local! {
     static APP: RefCell<Option<App>> = const { RefCell::new(None) };
     static FRAME_CB: Callback<f64> = const { RefCell::new(None) };
     static PERSIST_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
-    /// Displayed widths of the view canvases by id (see [`client_width`]).
-    static CANVAS_WIDTHS: RefCell<std::collections::HashMap<String, i32>> =
-        RefCell::new(std::collections::HashMap::new());
 }
 
 /// Runs `f` on the app if it is mounted and not busy (never re-entrant).
@@ -571,6 +569,50 @@ fn bands_html(bands: &[ComfortReaction]) -> String {
         .join(" / ")
 }
 
+/// Row labels of the comfort table (HTML).
+const COMFORT_ROWS: [&str; 7] = [
+    "peak seat acc. (paper)",
+    "a<sub>w</sub> (weighted RMS, crossing + 1 s)",
+    "MTVV (τ = 1 s)",
+    "VDV",
+    "crest factor",
+    "reaction to MTVV",
+    "reaction to a<sub>w</sub>",
+];
+
+/// The comfort table with empty cells `comfort-{row}-{k}` (k: 0 car, 1 truck) and caption
+/// `comfort-caption`, and the legend of the ISO 2631-1 bands.
+fn comfort_table_html() -> String {
+    let mut html = String::from(
+        r#"<table class="comfort-table"><caption id="comfort-caption"></caption><thead><tr><th></th><th class="car">car</th><th class="truck">truck</th></tr></thead><tbody>"#,
+    );
+    for (row, label) in COMFORT_ROWS.iter().enumerate() {
+        let _ = write!(
+            html,
+            r#"<tr><th>{label}</th><td id="comfort-{row}-0"></td><td id="comfort-{row}-1"></td></tr>"#
+        );
+    }
+    html.push_str(
+        "</tbody></table><p class=\"note bands\">ISO 2631-1 Annex C comfort reactions (m/s², the bands overlap): ",
+    );
+    for r in ComfortReaction::ALL {
+        let (lo, hi) = r.range_ms2();
+        let range = if hi.is_finite() {
+            format!("{lo}–{hi}")
+        } else {
+            format!("> {lo}")
+        };
+        let _ = write!(
+            html,
+            r#"<span class="band band-{}">{range} {}</span> "#,
+            band_index(r),
+            reaction_text(r)
+        );
+    }
+    html.push_str("</p>");
+    html
+}
+
 fn request_frame() {
     FRAME_CB.with(|c| {
         if let (Some(cb), Some(w)) = (c.borrow().as_ref(), dom::window()) {
@@ -660,27 +702,15 @@ fn observe_views() -> Result<(), JsValue> {
     Ok(())
 }
 
-/// The canvases of the page's views, whose displayed widths [`client_width`] keeps.
-const CANVASES: [&str; 5] = [
+/// The canvases of the page's views, whose displayed widths [`dom::client_width`] keeps.
+const CANVASES: [&str; 6] = [
     "profile-chart",
     "sweep-chart",
     "animation",
     "history-chart",
     "gauge-residuals",
+    super::coeffs::CANVAS_ID,
 ];
-
-/// The displayed width of a canvas (`clientWidth`, px), read once and then kept until the
-/// ResizeObserver of [`observe_canvas_sizes`] reports a change: a frame has changed the DOM by
-/// the time it draws, so reading `clientWidth` there forces a layout of the page each time.
-fn client_width(c: &HtmlCanvasElement) -> i32 {
-    let id = c.id();
-    if let Some(w) = CANVAS_WIDTHS.with(|m| m.borrow().get(&id).copied()) {
-        return w;
-    }
-    let w = c.client_width();
-    CANVAS_WIDTHS.with(|m| m.borrow_mut().insert(id, w));
-    w
-}
 
 /// Watches the view canvases: when one's displayed width changes (window resized, a hidden
 /// section shown), its kept width is updated and every view is drawn again.
@@ -695,9 +725,15 @@ fn observe_canvas_sizes() -> Result<(), JsValue> {
                 continue;
             };
             // The observer runs after layout, so this read is free.
-            let w = c.client_width();
-            let old = CANVAS_WIDTHS.with(|m| m.borrow_mut().insert(c.id(), w));
-            changed |= old.is_some_and(|old| old != w);
+            let id = c.id();
+            let old = dom::keep_client_width(&id, c.client_width());
+            if id == super::coeffs::CANVAS_ID {
+                if old.is_some_and(|old| old != c.client_width()) {
+                    super::coeffs::redraw();
+                }
+            } else {
+                changed |= old.is_some_and(|old| old != c.client_width());
+            }
         }
         if changed {
             with_app(|app| app.changed());
@@ -718,7 +754,7 @@ fn observe_canvas_sizes() -> Result<(), JsValue> {
 /// A canvas sized to its displayed width (height from `aspect`, at least `min_h`), or None.
 fn canvas(id: &str, aspect: f64, min_h: u32) -> Option<HtmlCanvasElement> {
     let c = by_id::<HtmlCanvasElement>(id)?;
-    let w = client_width(&c);
+    let w = dom::client_width(&c);
     if w > 0 {
         let w = w as u32;
         let h = ((f64::from(w) * aspect) as u32).max(min_h);
@@ -806,7 +842,7 @@ impl App {
             grid_note: String::new(),
             flights: None,
             comforts: None,
-            comfort_html: String::new(),
+            comfort_cells: Vec::new(),
             slider_drag: false,
             gauge: None,
             profile_frame: None,
@@ -1111,7 +1147,11 @@ impl App {
             .into_iter()
             .find(|p| p.profile == self.design.profile);
         if let Some(sel) = by_id::<HtmlSelectElement>("preset") {
-            sel.set_value(matching.as_ref().map_or("", |p| p.name));
+            // Left alone when unchanged (each set invalidates the select's style per frame).
+            let name = matching.as_ref().map_or("", |p| p.name);
+            if sel.value() != name {
+                sel.set_value(name);
+            }
         }
         set_text(
             "preset-source",
@@ -1558,99 +1598,69 @@ impl App {
     }
 
     /// The ISO 2631 comfort table beside the peak seat acceleration, and the flights of the
-    /// unilateral tires.
+    /// unilateral tires. The table is built once; later results change its cells in place
+    /// (rebuilding it made the browser style and lay out new nodes every frame).
     fn draw_comfort(&mut self) {
         let (Some(cf), Some(cr)) = (&self.comforts, &self.crossings) else {
             return;
         };
-        let v = self.design.settings.crossing_kmh;
-        let mut html = format!(
-            r#"<table class="comfort-table"><caption>Ride at {v} km/h ({} tires{}): ISO 2631-1, Wk-weighted seat acceleration</caption><thead><tr><th></th><th class="car">car</th><th class="truck">truck</th></tr></thead><tbody>"#,
-            match self.design.settings.contact {
-                Contact::Linear => "linear",
-                Contact::Unilateral => "unilateral",
-            },
-            match self.design.settings.enveloping {
-                TireFilter::None => String::new(),
-                f => format!(", {} enveloping", f.key().replace('_', " ")),
+        if self.comfort_cells.is_empty() {
+            if let Some(e) = by_id::<Element>("comfort") {
+                e.set_inner_html(&comfort_table_html());
+                self.comfort_cells = vec![String::new(); 2 * COMFORT_ROWS.len()];
             }
+        }
+        let v = self.design.settings.crossing_kmh;
+        set_text(
+            "comfort-caption",
+            &format!(
+                "Ride at {v} km/h ({} tires{}): ISO 2631-1, Wk-weighted seat acceleration",
+                match self.design.settings.contact {
+                    Contact::Linear => "linear",
+                    Contact::Unilateral => "unilateral",
+                },
+                match self.design.settings.enveloping {
+                    TireFilter::None => String::new(),
+                    f => format!(", {} enveloping", f.key().replace('_', " ")),
+                }
+            ),
         );
-        let row = |html: &mut String, label: &str, cells: [String; 2]| {
-            let _ = write!(
-                html,
-                "<tr><th>{label}</th><td>{}</td><td>{}</td></tr>",
-                cells[0], cells[1]
-            );
-        };
         let peak = |c: &Crossing| {
             c.probes[probe::SEAT_ACC]
                 .iter()
                 .fold(0.0f64, |m, a| m.max(a.abs()))
         };
-        row(
-            &mut html,
-            "peak seat acc. (paper)",
-            [0, 1].map(|k| {
-                let a = peak(&cr[k]);
-                format!("{a:.2} m/s² ({:.2} g)", a / crate::G)
-            }),
-        );
-        row(
-            &mut html,
-            "a<sub>w</sub> (weighted RMS, crossing + 1 s)",
-            [0, 1].map(|k| format!("{:.3} m/s²", cf[k].a_w_ms2)),
-        );
-        row(
-            &mut html,
-            "MTVV (τ = 1 s)",
-            [0, 1].map(|k| format!("<b>{:.3} m/s²</b>", cf[k].mtvv_ms2)),
-        );
-        row(
-            &mut html,
-            "VDV",
-            [0, 1].map(|k| format!("{:.3} m/s<sup>1.75</sup>", cf[k].vdv_ms175)),
-        );
-        row(&mut html, "crest factor", [0, 1].map(|k| {
-            if cf[k].crest_warning {
-                format!(r#"<span class="alarm">{:.1} ⚠ above 9: the RMS method is not adequate, judge by MTVV and VDV</span>"#, cf[k].crest_factor)
+        for k in 0..2 {
+            let a = peak(&cr[k]);
+            let crest = if cf[k].crest_warning {
+                format!(
+                    r#"<span class="alarm">{:.1} ⚠ above 9: the RMS method is not adequate, judge by MTVV and VDV</span>"#,
+                    cf[k].crest_factor
+                )
             } else {
                 format!("{:.1} (≤ 9)", cf[k].crest_factor)
-            }
-        }));
-        row(
-            &mut html,
-            "reaction to MTVV",
-            [0, 1].map(|k| bands_html(&cf[k].reactions_mtvv)),
-        );
-        row(
-            &mut html,
-            "reaction to a<sub>w</sub>",
-            [0, 1].map(|k| bands_html(&cf[k].reactions)),
-        );
-        html.push_str(
-            "</tbody></table><p class=\"note bands\">ISO 2631-1 Annex C comfort reactions (m/s², the bands overlap): ",
-        );
-        for r in ComfortReaction::ALL {
-            let (lo, hi) = r.range_ms2();
-            let range = if hi.is_finite() {
-                format!("{lo}–{hi}")
-            } else {
-                format!("> {lo}")
             };
-            let _ = write!(
-                html,
-                r#"<span class="band band-{}">{range} {}</span> "#,
-                band_index(r),
-                reaction_text(r)
-            );
-        }
-        html.push_str("</p>");
-        // The same table again is not rebuilt (new nodes would be styled and laid out anew).
-        if html != self.comfort_html {
-            if let Some(e) = by_id::<Element>("comfort") {
-                e.set_inner_html(&html);
+            let cells = [
+                format!("{a:.2} m/s² ({:.2} g)", a / crate::G),
+                format!("{:.3} m/s²", cf[k].a_w_ms2),
+                format!("<b>{:.3} m/s²</b>", cf[k].mtvv_ms2),
+                format!("{:.3} m/s<sup>1.75</sup>", cf[k].vdv_ms175),
+                crest,
+                bands_html(&cf[k].reactions_mtvv),
+                bands_html(&cf[k].reactions),
+            ];
+            for (row, html) in cells.into_iter().enumerate() {
+                let slot = 2 * row + k;
+                if self.comfort_cells.get(slot) == Some(&html) {
+                    continue;
+                }
+                if let Some(e) = by_id::<Element>(&format!("comfort-{row}-{k}")) {
+                    e.set_inner_html(&html);
+                }
+                if let Some(old) = self.comfort_cells.get_mut(slot) {
+                    *old = html;
+                }
             }
-            self.comfort_html = html;
         }
         let flights = match &self.flights {
             None => String::new(),
@@ -1903,6 +1913,16 @@ impl App {
                         }
                     }
                     let wb = g.b1 + g.b2;
+                    let ex = self.design.settings.exaggeration;
+                    // Over the whole crossing, so that the scale stays put while it plays.
+                    let extent = chart::side_extent(
+                        &g,
+                        &self.design.profile,
+                        c.t.iter()
+                            .zip(&c.q)
+                            .map(|(t, q)| (c.speed_ms * t, q.as_slice())),
+                        ex,
+                    );
                     let view = chart::SideView {
                         geometry: &g,
                         profile: &self.design.profile,
@@ -1934,7 +1954,7 @@ impl App {
         if let Some(c) = canvas("history-chart", 0.62, 480) {
             let wide = c.width() >= 700;
             // Narrow screens stack the six panels: give each a readable height.
-            if !wide && client_width(&c) > 0 && c.height() != 6 * 210 {
+            if !wide && dom::client_width(&c) > 0 && c.height() != 6 * 210 {
                 c.set_height(6 * 210);
             }
             let r = draw_on(&c, |area| {

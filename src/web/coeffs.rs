@@ -95,9 +95,10 @@ fn draw(b: &mut Bars) {
     let Some(c) = by_id::<HtmlCanvasElement>(CANVAS_ID) else {
         return;
     };
-    let w = c.client_width();
-    if w > 0 {
-        let w = w as u32;
+    // The kept width: reading clientWidth here would force a layout of the page per frame.
+    let css_w = dom::client_width(&c);
+    if css_w > 0 {
+        let w = css_w as u32;
         let h = ((f64::from(w) * ASPECT) as u32).max(120);
         if c.width() != w {
             c.set_width(w);
@@ -106,7 +107,10 @@ fn draw(b: &mut Bars) {
             c.set_height(h);
         }
     }
-    let _ = c.set_attribute("aria-label", &aria_label(b));
+    let label = aria_label(b);
+    if c.get_attribute("aria-label").as_deref() != Some(label.as_str()) {
+        let _ = c.set_attribute("aria-label", &label);
+    }
     let Some(backend) = FastCanvas::new(c.clone()) else {
         return;
     };
@@ -122,8 +126,9 @@ fn draw(b: &mut Bars) {
             // For scripted drags (tests/e2e): the plotting area in CSS px from the canvas's
             // content box, and the y axis's half-range in cm (bar n of N is centred at
             // left + (n − ½)/N · (right − left); y = 0 cm halfway between top and bottom).
-            let sx = f64::from(c.client_width().max(1)) / f64::from(c.width().max(1));
-            let sy = f64::from(c.client_height().max(1)) / f64::from(c.height().max(1));
+            // The canvas keeps its aspect ratio (CSS height auto), so one scale serves both axes.
+            let sx = f64::from(css_w.max(1)) / f64::from(c.width().max(1));
+            let sy = sx;
             let plot = format!(
                 "{:.1} {:.1} {:.1} {:.1}",
                 f64::from(frame.px.0) * sx,
@@ -277,8 +282,9 @@ pub(super) fn mount() {
     redraw();
 }
 
-/// Redraws with what was last shown (after a resize or a drag).
-fn redraw() {
+/// Redraws with what was last shown (after a resize or a drag; the app's ResizeObserver calls
+/// it when the canvas's displayed width changes).
+pub(super) fn redraw() {
     BARS.with(|b| {
         if let Ok(mut b) = b.try_borrow_mut() {
             if b.drag.is_none() {

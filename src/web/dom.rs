@@ -1,9 +1,37 @@
 //! Small DOM helpers: lookups by id, text, listeners, downloads. Nothing here unwraps a value
 //! that comes from JS; a missing element is skipped.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{Document, Element, HtmlElement, HtmlInputElement, HtmlSelectElement, Window};
+use web_sys::{
+    Document, Element, HtmlCanvasElement, HtmlElement, HtmlInputElement, HtmlSelectElement, Window,
+};
+
+thread_local! {
+    /// Displayed widths of canvases by id (see [`client_width`]).
+    static CANVAS_WIDTHS: RefCell<HashMap<String, i32>> = RefCell::new(HashMap::new());
+}
+
+/// The displayed width of a canvas (`clientWidth`, px), read once and then kept until
+/// [`keep_client_width`] is told of a change (the page's ResizeObserver): a frame has changed
+/// the DOM by the time it draws, so reading `clientWidth` there forces a layout of the page.
+pub fn client_width(c: &HtmlCanvasElement) -> i32 {
+    let id = c.id();
+    if let Some(w) = CANVAS_WIDTHS.with(|m| m.borrow().get(&id).copied()) {
+        return w;
+    }
+    let w = c.client_width();
+    CANVAS_WIDTHS.with(|m| m.borrow_mut().insert(id, w));
+    w
+}
+
+/// Keeps `width` as the displayed width of the canvas `id`; returns the width kept before.
+pub fn keep_client_width(id: &str, width: i32) -> Option<i32> {
+    CANVAS_WIDTHS.with(|m| m.borrow_mut().insert(id.to_string(), width))
+}
 
 /// The window (present on every page this module runs in).
 pub fn window() -> Option<Window> {
