@@ -886,8 +886,12 @@ pub struct SideView<'a> {
     pub loads_n: [f64; 2],
     /// Exaggeration of the displacements (1 = true).
     pub exaggeration: f64,
-    /// Vertical scale of the drawing relative to the horizontal one.
+    /// Largest vertical scale of the drawing relative to the horizontal one: a smaller one is
+    /// used when the drawing would not fit the area at this scale (see [`SideView::extent`]).
     pub vertical_scale: f64,
+    /// What the drawing must keep in view, from [`side_extent`] over the whole crossing (so
+    /// that the scale stays put while it plays); None: this frame's own extent.
+    pub extent: Option<SideExtent>,
     /// Shown x range, m (fixed over a crossing so that the vehicle moves).
     pub x_range: (f64, f64),
     /// Text on top (speed, time).
@@ -905,6 +909,133 @@ pub struct SideReadout {
     pub lifted: [bool; 2],
 }
 
+/// The vertical extent of side-view frames (m, displacements exaggerated as drawn).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SideExtent {
+    /// Lowest point drawn (road, wheel contacts), at most 0 (the road).
+    pub low_m: f64,
+    /// Highest point drawn (body, cab, seat).
+    pub high_m: f64,
+    /// Highest wheel contact point (the wheels are drawn in pixels above it).
+    pub wheel_high_m: f64,
+}
+
+impl SideExtent {
+    fn include(self, other: SideExtent) -> SideExtent {
+        SideExtent {
+            low_m: self.low_m.min(other.low_m),
+            high_m: self.high_m.max(other.high_m),
+            wheel_high_m: self.wheel_high_m.max(other.wheel_high_m),
+        }
+    }
+}
+
+/// Height of the chassis box and of the cab drawn, m.
+const BODY_H_CAR: f64 = 0.25;
+const BODY_H_TRUCK: f64 = 0.30;
+const CAB_H: f64 = 0.55;
+/// Seat block, m above the seat point.
+const SEAT_TOP: f64 = 0.12;
+
+/// Where the parts of a vehicle are drawn at one instant (road x, y in m, displacements
+/// exaggerated).
+struct SidePose {
+    /// Chassis box: rear bottom, front bottom, front top, rear top.
+    outline: [(f64, f64); 4],
+    /// Cab box (truck).
+    cab: Option<[(f64, f64); 4]>,
+    /// Seat point (the seat block is drawn above it).
+    seat: (f64, f64),
+    /// Wheel contact points, front and rear.
+    wheels: [(f64, f64); 2],
+}
+
+impl SidePose {
+    fn of(g: &SideGeometry, q: &[f64], ex: f64, xf: f64, road: &dyn Fn(f64) -> f64) -> SidePose {
+        let q = |i: usize| q.get(i).copied().unwrap_or(0.0);
+        let (zb, th) = (q(g.dof[1]), q(g.dof[2]));
+        let xr = xf - (g.b1 + g.b2);
+        // Chassis: body point ξ is at road x = xf − (b1 − ξ).
+        let under = |xi: f64| g.h_gc + ex * (zb + xi * th);
+        let body_h = if g.cab.is_some() {
+            BODY_H_TRUCK
+        } else {
+            BODY_H_CAR
+        };
+        let over = 0.35 * g.b1.max(g.b2).min(1.5);
+        let (xi_front, xi_rear) = (g.b1 + over, -g.b2 - over);
+        let at = |xi: f64, dy: f64| (xf - (g.b1 - xi), under(xi) + dy);
+        let outline = [
+            at(xi_rear, 0.0),
+            at(xi_front, 0.0),
+            at(xi_front, body_h),
+            at(xi_rear, body_h),
+        ];
+        // Cab (truck) and seat, at their own displacements from equilibrium (absolute, like z_b).
+        let (cab, seat_xi, seat_static) = if let Some((e, c1, c2, s)) = g.cab {
+            let (zc, thc) = (q(g.dof[5]), q(g.dof[6]));
+            let cab_base = g.h_gc + body_h + 0.03;
+            let corner =
+                |xc: f64, dy: f64| (xf - (g.b1 - e - xc), cab_base + ex * (zc + xc * thc) + dy);
+            let cab = [
+                corner(-c2 - 0.3, 0.0),
+                corner(c1 + 0.4, 0.0),
+                corner(c1 + 0.4, CAB_H),
+                corner(-c2 - 0.3, CAB_H),
+            ];
+            (Some(cab), e + s, cab_base + 0.2)
+        } else {
+            (None, g.seat, g.h_gc + body_h)
+        };
+        let seat = (xf - (g.b1 - seat_xi), seat_static + ex * q(g.dof[0]));
+        let wheel = |x: f64, dof: usize| (x, road(x) + ex * (q(dof) - road(x)));
+        SidePose {
+            outline,
+            cab,
+            seat,
+            wheels: [wheel(xf, g.dof[3]), wheel(xr, g.dof[4])],
+        }
+    }
+
+    fn extent(&self) -> SideExtent {
+        let ys = self
+            .outline
+            .iter()
+            .chain(self.cab.iter().flatten())
+            .map(|p| p.1)
+            .chain([self.seat.1 + SEAT_TOP]);
+        let wheel_low = self.wheels[0].1.min(self.wheels[1].1);
+        let wheel_high = self.wheels[0].1.max(self.wheels[1].1);
+        SideExtent {
+            low_m: ys.clone().fold(wheel_low.min(0.0), f64::min),
+            high_m: ys.fold(f64::NEG_INFINITY, f64::max),
+            wheel_high_m: wheel_high,
+        }
+    }
+}
+
+/// The extent of the side view of `geometry` crossing `profile` over every instant of
+/// `frames` (front wheel position m, DOF displacements), displacements × `exaggeration`, the
+/// road and hump included: what [`SideView::extent`] wants.
+pub fn side_extent<'a>(
+    geometry: &SideGeometry,
+    profile: &Profile,
+    frames: impl IntoIterator<Item = (f64, &'a [f64])>,
+    exaggeration: f64,
+) -> SideExtent {
+    let sampler = profile.sampler();
+    let road = |x: f64| sampler.height(x);
+    let st = profile.stats();
+    let ground = SideExtent {
+        low_m: (-st.max_dip_m).min(0.0),
+        high_m: st.height_m.max(0.0),
+        wheel_high_m: 0.0,
+    };
+    frames.into_iter().fold(ground, |acc, (xf, q)| {
+        acc.include(SidePose::of(geometry, q, exaggeration, xf, &road).extent())
+    })
+}
+
 /// Draws one side-view frame: road and hump, wheels, chassis with underbody line (red where it
 /// touches the hump), cab (truck), seat, gap read-out, lifted wheels marked.
 pub fn draw_side_view<DB: DrawingBackend>(
@@ -915,16 +1046,43 @@ pub fn draw_side_view<DB: DrawingBackend>(
     let g = view.geometry;
     let (w, h) = area.dim_in_pixel();
     let fs = font_px(w);
-    let q = |i: usize| view.q.get(i).copied().unwrap_or(0.0);
     let ex = view.exaggeration;
     let sampler = view.profile.sampler();
     let road = |x: f64| sampler.height(x);
     let (x0, x1) = view.x_range;
-    // y range from the aspect ratio so that the vertical scale is exact.
-    let top = 60i32;
+    let xf = view.x_front;
+    let pose = SidePose::of(g, view.q, ex, xf, &road);
+    // Text on top: caption and scales, and the gap read-out beside them (below them when the
+    // view is narrow).
+    let narrow = w < 560;
+    let line = fs as i32 + 5;
+    let top = if narrow { 3 * line + 8 } else { 2 * line + 10 };
     let px_per_m = f64::from(w) / (x1 - x0);
-    let y_span = f64::from(h.saturating_sub(top as u32).max(1)) / (px_per_m * view.vertical_scale);
-    let y0 = -0.12 * y_span;
+    let r_px = (g.wheel_r * px_per_m).round().max(3.0) as i32;
+    // The vertical scale: the one asked for, or less, so that everything the crossing draws
+    // (bodies, cab, seat, wheels, hump) stays inside the area.
+    let avail = f64::from(h.saturating_sub(top as u32).max(1));
+    let ext = view
+        .extent
+        .unwrap_or_else(|| side_extent(g, view.profile, [(xf, view.q)], ex));
+    let lo = ext.low_m.min(0.0);
+    let above = (ext.high_m - lo).max(1e-3);
+    let wheel_above = (ext.wheel_high_m - lo).max(0.0);
+    // Ground below the lowest point: 8 % of the height; 6 % free above the highest.
+    let usable = 0.86 * avail;
+    let fit_body = usable / (above * px_per_m);
+    let fit_wheels = (usable - 2.0 * f64::from(r_px)).max(1.0) / (wheel_above.max(1e-3) * px_per_m);
+    let scale = view
+        .vertical_scale
+        .min(fit_body)
+        .min(if wheel_above > 1e-3 {
+            fit_wheels
+        } else {
+            f64::INFINITY
+        })
+        .max(1e-3);
+    let y_span = avail / (px_per_m * scale);
+    let y0 = lo - 0.08 * y_span;
     let plot = area.margin(top as u32, 0, 0, 0);
     let mut ctx = ChartBuilder::on(&plot)
         .build_cartesian_2d(x0..x1, y0..(y0 + y_span))
@@ -935,12 +1093,17 @@ pub fn draw_side_view<DB: DrawingBackend>(
         (FONT, fs + 1).into_font(),
     ))
     .map_err(err)?;
+    let scale_text = if scale >= 1.95 {
+        format!("{scale:.0}")
+    } else {
+        format!("{scale:.1}")
+    };
     area.draw(&Text::new(
         format!(
-            "{} · vertical scale ×{:.0}, motion ×{:.0}",
-            g.name, view.vertical_scale, ex
+            "{} · vertical scale ×{scale_text}, motion ×{:.0}",
+            g.name, ex
         ),
-        (8, 8 + fs as i32 + 4),
+        (8, 6 + line),
         (FONT, fs - 1)
             .into_font()
             .color(&RGBColor(0x55, 0x55, 0x55)),
@@ -964,24 +1127,10 @@ pub fn draw_side_view<DB: DrawingBackend>(
     .map_err(err)?;
     ctx.draw_series(LineSeries::new(road_pts, BLACK.stroke_width(2)))
         .map_err(err)?;
+    let q = |i: usize| view.q.get(i).copied().unwrap_or(0.0);
     let (zb, th) = (q(g.dof[1]), q(g.dof[2]));
-    let xf = view.x_front;
-    let xr = xf - (g.b1 + g.b2);
-    // Chassis: body point ξ is at road x = xf − (b1 − ξ).
     let under = |xi: f64, scale: f64| g.h_gc + scale * (zb + xi * th);
-    let body_h = if g.cab.is_some() { 0.30 } else { 0.25 };
-    let over = 0.35 * g.b1.max(g.b2).min(1.5);
-    let xi_front = g.b1 + over;
-    let xi_rear = -g.b2 - over;
-    let outline: Vec<(f64, f64)> = [
-        (xi_rear, 0.0),
-        (xi_front, 0.0),
-        (xi_front, body_h),
-        (xi_rear, body_h),
-    ]
-    .iter()
-    .map(|&(xi, dy)| (xf - (g.b1 - xi), under(xi, ex) + dy))
-    .collect();
+    let outline = pose.outline.to_vec();
     ctx.draw_series(std::iter::once(Polygon::new(
         outline.clone(),
         g.color.mix(0.25).filled(),
@@ -1015,41 +1164,30 @@ pub fn draw_side_view<DB: DrawingBackend>(
         )))
         .map_err(err)?;
     }
-    // Cab (truck) and seat, at their own displacements from equilibrium (absolute, like z_b).
-    let (seat_xi, seat_static) = if let Some((e, c1, c2, s)) = g.cab {
-        let (zc, thc) = (q(g.dof[5]), q(g.dof[6]));
-        let cab_base = g.h_gc + body_h + 0.03;
-        let cab: Vec<(f64, f64)> = [
-            (-c2 - 0.3, 0.0),
-            (c1 + 0.4, 0.0),
-            (c1 + 0.4, 0.55),
-            (-c2 - 0.3, 0.55),
-        ]
-        .iter()
-        .map(|&(xc, dy)| (xf - (g.b1 - e - xc), cab_base + ex * (zc + xc * thc) + dy))
-        .collect();
+    if let Some(cab) = pose.cab {
         ctx.draw_series(std::iter::once(Polygon::new(
-            cab,
+            cab.to_vec(),
             g.color.mix(0.45).filled(),
         )))
         .map_err(err)?;
-        (e + s, cab_base + 0.2)
-    } else {
-        (g.seat, g.h_gc + body_h)
-    };
-    let seat_y = seat_static + ex * q(g.dof[0]);
-    let seat_x = xf - (g.b1 - seat_xi);
+        let mut closed = cab.to_vec();
+        closed.push(cab[0]);
+        ctx.draw_series(LineSeries::new(closed, g.color.stroke_width(1)))
+            .map_err(err)?;
+    }
+    let (seat_x, seat_y) = pose.seat;
     ctx.draw_series(std::iter::once(Rectangle::new(
-        [(seat_x - 0.2, seat_y + 0.03), (seat_x + 0.2, seat_y + 0.12)],
+        [
+            (seat_x - 0.2, seat_y + 0.03),
+            (seat_x + 0.2, seat_y + SEAT_TOP),
+        ],
         BLACK.filled(),
     )))
     .map_err(err)?;
     // Wheels: circles in pixels (round on screen whatever the vertical scale).
-    let r_px = (g.wheel_r * px_per_m).round().max(3.0) as i32;
     let mut lifted = [false; 2];
-    for (k, (x, dof)) in [(xf, g.dof[3]), (xr, g.dof[4])].into_iter().enumerate() {
+    for (k, (x, y)) in pose.wheels.into_iter().enumerate() {
         lifted[k] = view.loads_n[k] <= 0.0;
-        let y = road(x) + ex * (q(dof) - road(x));
         let y = y.max(y0);
         let color = if lifted[k] { ALARM } else { BLACK };
         ctx.draw_series(std::iter::once(
@@ -1083,7 +1221,11 @@ pub fn draw_side_view<DB: DrawingBackend>(
     };
     area.draw(&Text::new(
         gap_text,
-        ((w as i32) / 2, 8),
+        if narrow {
+            (8, 6 + 2 * line)
+        } else {
+            ((w as i32) / 2, 6)
+        },
         (FONT, fs + 1)
             .into_font()
             .color(if contact { &ALARM } else { &BLACK }),
@@ -1230,6 +1372,7 @@ mod tests {
             loads_n: [-10.0, 3000.0],
             exaggeration: 1.0,
             vertical_scale: 4.0,
+            extent: None,
             x_range: side_range(&p, 2.8),
             caption: "30 km/h".into(),
         };
@@ -1263,6 +1406,7 @@ mod tests {
             ],
             exaggeration: 5.0,
             vertical_scale: 4.0,
+            extent: None,
             x_range: side_range(&p, 4.2),
             caption: String::new(),
         };
@@ -1270,5 +1414,79 @@ mod tests {
             draw_side_view(a, &view).unwrap();
         });
         assert!(r.contains("underbody gap"));
+    }
+
+    /// y coordinates (px) of every polygon, polyline and circle top in an SVG.
+    fn svg_ys(svg: &str) -> Vec<f64> {
+        let mut ys = Vec::new();
+        for part in svg.split("points=\"").skip(1) {
+            let pts = part.split('"').next().unwrap_or("");
+            for pair in pts.split_whitespace() {
+                if let Some((_, y)) = pair.split_once(',') {
+                    ys.push(y.parse::<f64>().unwrap());
+                }
+            }
+        }
+        for part in svg.split("<circle").skip(1) {
+            let attr = |name: &str| -> f64 {
+                let v = part.split(&format!("{name}=\"")).nth(1).unwrap();
+                v.split('"').next().unwrap().parse().unwrap()
+            };
+            ys.push(attr("cy") - attr("r"));
+        }
+        ys
+    }
+
+    #[test]
+    fn side_view_keeps_the_truck_cab_and_seat_in_view_at_any_exaggeration() {
+        // The cab and the seat were drawn above the top of the canvas (vertical scale ×4
+        // whatever the room).
+        let p = standard();
+        let truck = Vehicle::preset("truck").unwrap();
+        let c = Evaluator::new(&truck).unwrap().crossing(&p, 30.0).unwrap();
+        let g = SideGeometry::of(&truck);
+        for (w, h) in [(1181, 295), (363, 180)] {
+            for ex in [1.0, 5.0, 50.0] {
+                let extent = side_extent(
+                    &g,
+                    &p,
+                    c.t.iter()
+                        .zip(&c.q)
+                        .map(|(t, q)| (c.speed_ms * t, q.as_slice())),
+                    ex,
+                );
+                assert!(
+                    extent.high_m >= g.h_gc + 0.3 + 0.55,
+                    "cab top left out: {extent:?}"
+                );
+                for i in [0, c.t.len() / 8, c.t.len() / 4] {
+                    let view = SideView {
+                        geometry: &g,
+                        profile: &p,
+                        x_front: c.speed_ms * c.t[i],
+                        q: &c.q[i],
+                        loads_n: [1.0, 1.0],
+                        exaggeration: ex,
+                        vertical_scale: 4.0,
+                        extent: Some(extent),
+                        x_range: side_range(&p, g.b1 + g.b2),
+                        caption: "truck".into(),
+                    };
+                    let text = svg(w, h, |a| {
+                        draw_side_view(a, &view).unwrap();
+                    });
+                    let ys = svg_ys(&text);
+                    assert!(ys.len() > 10);
+                    // Below the two caption lines (wide) or three (narrow), above the bottom.
+                    let top = if w < 560 { 40.0 } else { 30.0 };
+                    for y in ys {
+                        assert!(
+                            (top..=f64::from(h) + 0.5).contains(&y),
+                            "y = {y} px outside {top}..{h} ({w} px wide, motion ×{ex}, sample {i})"
+                        );
+                    }
+                }
+            }
+        }
     }
 }

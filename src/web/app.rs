@@ -1892,7 +1892,7 @@ impl App {
         let t = self.anim_t;
         set_text("time-readout", &format!("{t:.2} s"));
         let v = self.design.settings.crossing_kmh;
-        if let Some(c) = canvas("animation", 0.4, 360) {
+        if let Some(c) = canvas("animation", 0.5, 360) {
             let r = draw_on(&c, |area| {
                 let halves = area.split_evenly((2, 1));
                 for (k, half) in halves.iter().enumerate() {
@@ -1929,8 +1929,9 @@ impl App {
                         x_front: c.speed_ms * c.t.get(i).copied().unwrap_or(0.0),
                         q,
                         loads_n: loads,
-                        exaggeration: self.design.settings.exaggeration,
+                        exaggeration: ex,
                         vertical_scale: 4.0,
+                        extent: Some(extent),
                         x_range: chart::side_range(&self.design.profile, wb),
                         caption: format!(
                             "{} at {v} km/h, t = {:.2} s",
