@@ -331,14 +331,35 @@ fn draw_legend<DB: DrawingBackend>(
     const MARGIN: i32 = 10;
     const AT: (i32, i32) = (5, 5);
     let style: TextStyle = (FONT, font_px).into_font().into();
-    let mut lines = Vec::with_capacity(entries.len());
+    // A label wider than the area wraps at spaces onto lines of its own (a long design
+    // description on a narrow screen).
+    let max_w = (area.dim_in_pixel().0 as i32 - AT.0 - SAMPLE - 2 * MARGIN - 4).max(40);
+    let width = |t: &str| -> Result<i32, ChartError> {
+        Ok(area.estimate_text_size(t, &style).map_err(err)?.0 as i32)
+    };
+    // (entry, text, top offset, height) per drawn line.
+    let mut lines: Vec<(usize, String, i32, i32)> = Vec::with_capacity(entries.len());
     let (mut w, mut h) = (0i32, 0i32);
+    let mut row = 0usize;
     for (i, (label, _, _)) in entries.iter().enumerate() {
-        let (dx, dy) = area.estimate_text_size(label, &style).map_err(err)?;
-        let y = (i as f64 * f64::from(font_px) * 1.25).round() as i32;
-        w = w.max(dx as i32);
-        h = h.max(y + dy as i32);
-        lines.push((y, dy as i32));
+        let mut parts: Vec<String> = Vec::new();
+        for word in label.split(' ') {
+            match parts.last_mut() {
+                Some(last) if width(&format!("{last} {word}"))? <= max_w => {
+                    last.push(' ');
+                    last.push_str(word);
+                }
+                _ => parts.push(word.to_string()),
+            }
+        }
+        for text in parts {
+            let (dx, dy) = area.estimate_text_size(&text, &style).map_err(err)?;
+            let y = (row as f64 * f64::from(font_px) * 1.25).round() as i32;
+            w = w.max(dx as i32);
+            h = h.max(y + dy as i32);
+            lines.push((i, text, y, dy as i32));
+            row += 1;
+        }
     }
     let (w, h) = (w + SAMPLE + 2 * MARGIN, h + 2 * MARGIN);
     let corners = [AT, (AT.0 + w, AT.1 + h)];
@@ -346,16 +367,23 @@ fn draw_legend<DB: DrawingBackend>(
         .map_err(err)?;
     area.draw(&Rectangle::new(corners, RGBColor(0xbb, 0xbb, 0xbb)))
         .map_err(err)?;
-    for ((label, color, stroke), (y, dy)) in entries.iter().zip(lines) {
+    let mut previous = None;
+    for (i, text, y, dy) in lines {
+        let (_, color, stroke) = entries[i];
         let top = AT.1 + MARGIN + y;
         area.draw(&Text::new(
-            label.to_string(),
+            text,
             (AT.0 + SAMPLE + MARGIN, top),
             style.clone(),
         ))
         .map_err(err)?;
+        // The sample beside the first line of each entry.
+        if previous == Some(i) {
+            continue;
+        }
+        previous = Some(i);
         let (x, y) = (AT.0 + MARGIN, top + dy / 2);
-        match *stroke {
+        match stroke {
             Stroke::Points(r) => area.draw(&Circle::new((x + 9, y), r.max(3), color.filled())),
             Stroke::Solid(wd) | Stroke::Dashed(wd) => area.draw(&PathElement::new(
                 vec![(x, y), (x + 18, y)],
@@ -1488,5 +1516,21 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_long_legend_label_wraps_inside_a_narrow_chart() {
+        let flat = crate::profile::preset("speed-table").unwrap();
+        let ch = profile_chart(&flat, &ProfileOverlays::default());
+        let text = svg(363, 242, |a| {
+            draw_xy(a, &ch).unwrap();
+        });
+        let t = texts(&text);
+        assert!(t.iter().any(|s| s.starts_with("design:")), "{t:?}");
+        // The label is split over lines, none as long as the whole description.
+        let whole = format!("design: {}", flat.describe());
+        assert!(!t.contains(&whole), "not wrapped: {t:?}");
+        let rest: Vec<_> = t.iter().filter(|s| whole.contains(s.as_str())).collect();
+        assert!(rest.len() >= 2, "{rest:?}");
     }
 }
