@@ -521,17 +521,8 @@ impl Modal {
         // need the short step become negligible (free modes decay; a harmonic with a tiny
         // coefficient never counts): it is the shortest that gives 8 samples a period of every
         // component whose amplitude exceeds NEGLIGIBLE times the largest |y − offset| sampled
-        // so far for that probe. The underbody gap (sampled, never refined) keeps `dt`.
-        let smooth = |p: usize| {
-            matches!(
-                p,
-                probe::SEAT_ACC
-                    | probe::SWS_FRONT
-                    | probe::SWS_REAR
-                    | probe::CHASSIS_Z
-                    | probe::CHASSIS_THETA
-            )
-        };
+        // so far for that probe. The underbody gap (refined by a parabola only) keeps `dt`.
+        let smooth = probe::is_smooth;
         let nph = nu + nr;
         let max_level = if want == Want::All { 0 } else { MAX_LEVEL };
         // Multipliers per level, repeated for every probe so one flat loop turns all phasors.
@@ -986,17 +977,7 @@ impl Modal {
                     }
                 }
                 let yv = exact(t).0;
-                if is_min {
-                    if yv < ex.min[p] {
-                        ex.min[p] = yv;
-                    }
-                    if yv <= 0.0 {
-                        let w = usize::from(p == probe::LOAD_REAR);
-                        refined_liftoff[w] = refined_liftoff[w].min(t);
-                    }
-                } else if yv.abs() > ex.abs_max[p] {
-                    ex.abs_max[p] = yv.abs();
-                }
+                keep(&mut ex, &mut refined_liftoff, p, is_min, yv, t);
                 continue;
             }
             // Newton on y' = 0 from the sample, kept inside the sample's neighbourhood; once the
@@ -1026,17 +1007,7 @@ impl Modal {
                 }
                 t = (t + step).clamp(lo, hi);
             }
-            if is_min {
-                if best < ex.min[p] {
-                    ex.min[p] = best;
-                }
-                if best <= 0.0 {
-                    let w = usize::from(p == probe::LOAD_REAR);
-                    refined_liftoff[w] = refined_liftoff[w].min(t_best);
-                }
-            } else if best.abs() > ex.abs_max[p] {
-                ex.abs_max[p] = best.abs();
-            }
+            keep(&mut ex, &mut refined_liftoff, p, is_min, best, t_best);
         }
         for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR]
             .into_iter()
@@ -1058,6 +1029,22 @@ impl Modal {
         }
         *decay_store = decay.1;
         Ok(ex)
+    }
+}
+
+/// Keeps a refined extreme `y` of probe `p` at time `t`: a smaller minimum (and, for a tire
+/// load at or below zero, the earliest such time) or a larger |y|.
+fn keep(ex: &mut Extremes, liftoff: &mut [f64; 2], p: usize, is_min: bool, y: f64, t: f64) {
+    if is_min {
+        if y < ex.min[p] {
+            ex.min[p] = y;
+        }
+        if y <= 0.0 {
+            let w = usize::from(p == probe::LOAD_REAR);
+            liftoff[w] = liftoff[w].min(t);
+        }
+    } else if y.abs() > ex.abs_max[p] {
+        ex.abs_max[p] = y.abs();
     }
 }
 

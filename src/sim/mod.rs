@@ -123,6 +123,16 @@ pub mod probe {
     pub const CHASSIS_THETA: usize = 8;
     /// Number of standard probes.
     pub const COUNT: usize = 9;
+
+    /// Probes that stay smooth where a wheel enters or leaves the hump (the seat, the
+    /// suspension deflections, the chassis motion); the accelerations of bodies tied to a
+    /// wheel and the tire loads kink or jump there.
+    pub fn is_smooth(p: usize) -> bool {
+        matches!(
+            p,
+            SEAT_ACC | SWS_FRONT | SWS_REAR | CHASSIS_Z | CHASSIS_THETA
+        )
+    }
 }
 
 /// First-order form of a vehicle, with the standard probes.
@@ -563,16 +573,7 @@ impl Crossing {
         let mut ex = closed_form::Extremes::new();
         // Accelerations of bodies tied to a wheel and the tire loads kink where the road does
         // (ramp joins, hump edges): those are refined only where no wheel is on the hump.
-        let smooth = |p: usize| {
-            matches!(
-                p,
-                probe::SEAT_ACC
-                    | probe::SWS_FRONT
-                    | probe::SWS_REAR
-                    | probe::CHASSIS_Z
-                    | probe::CHASSIS_THETA
-            )
-        };
+        let smooth = probe::is_smooth;
         let mut trackers = vec![closed_form::Tracker::new(); self.probes.len()];
         for (p, series) in self.probes.iter().enumerate() {
             let tr = &mut trackers[p];
