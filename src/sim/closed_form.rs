@@ -951,33 +951,40 @@ impl Modal {
                 (tc - h, tc + h)
             };
             if edge {
-                // A root of y' inside the bracket, by Newton safeguarded by bisection.
-                let (mut a, mut b) = (tc, tc + h);
-                let (da, db) = (exact(a).1, exact(b).1);
-                if da * db >= 0.0 || da.is_nan() || db.is_nan() {
-                    continue;
-                }
-                let rising = da < 0.0;
-                let mut t = 0.5 * (a + b);
-                for _ in 0..40 {
-                    let (_, d1, d2) = exact(t);
-                    if (d1 < 0.0) == rising {
-                        a = t;
-                    } else {
-                        b = t;
+                // The roots of y' inside the bracket: y' on 8 equal parts of it (a bracket may
+                // hold more than one extreme), then bisection in every part where y' changes
+                // sign, down to 1e-12 of the bracket (this path is rare; bisection cannot stall
+                // the way Newton's steps can).
+                const PARTS: usize = 8;
+                let d_end = exact(tc + h).1;
+                let (mut lo_t, mut lo_d) = (tc, exact(tc).1);
+                for k in 1..=PARTS {
+                    let tk = tc + h * k as f64 / PARTS as f64;
+                    let dk = if k == PARTS { d_end } else { exact(tk).1 };
+                    if lo_d * dk < 0.0 {
+                        let rising = lo_d < 0.0;
+                        let (mut a, mut b) = (lo_t, tk);
+                        // (At most 64 halvings: the floats between a and b run out first.)
+                        for _ in 0..64 {
+                            if b - a <= 1e-12 * h {
+                                break;
+                            }
+                            let m = 0.5 * (a + b);
+                            let d1 = exact(m).1;
+                            if d1 == 0.0 {
+                                (a, b) = (m, m);
+                            } else if (d1 < 0.0) == rising {
+                                a = m;
+                            } else {
+                                b = m;
+                            }
+                        }
+                        let t = 0.5 * (a + b);
+                        let yv = exact(t).0;
+                        keep(&mut ex, &mut refined_liftoff, p, is_min, yv, t);
                     }
-                    let nt = t - d1 / d2;
-                    t = if d2 != 0.0 && nt > a && nt < b {
-                        nt
-                    } else {
-                        0.5 * (a + b)
-                    };
-                    if (b - a) < 1e-9 * h.max(1e-12) || d1 == 0.0 {
-                        break;
-                    }
+                    (lo_t, lo_d) = (tk, dk);
                 }
-                let yv = exact(t).0;
-                keep(&mut ex, &mut refined_liftoff, p, is_min, yv, t);
                 continue;
             }
             // Newton on y' = 0 from the sample, kept inside the sample's neighbourhood; once the
