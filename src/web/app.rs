@@ -754,17 +754,7 @@ fn observe_canvas_sizes() -> Result<(), JsValue> {
 /// A canvas sized to its displayed width (height from `aspect`, at least `min_h`), or None.
 fn canvas(id: &str, aspect: f64, min_h: u32) -> Option<HtmlCanvasElement> {
     let c = by_id::<HtmlCanvasElement>(id)?;
-    let w = dom::client_width(&c);
-    if w > 0 {
-        let w = w as u32;
-        let h = ((f64::from(w) * aspect) as u32).max(min_h);
-        if c.width() != w {
-            c.set_width(w);
-        }
-        if c.height() != h {
-            c.set_height(h);
-        }
-    }
+    dom::fit_canvas(&c, dom::client_width(&c), aspect, min_h);
     Some(c)
 }
 

@@ -97,16 +97,7 @@ fn draw(b: &mut Bars) {
     };
     // The kept width: reading clientWidth here would force a layout of the page per frame.
     let css_w = dom::client_width(&c);
-    if css_w > 0 {
-        let w = css_w as u32;
-        let h = ((f64::from(w) * ASPECT) as u32).max(120);
-        if c.width() != w {
-            c.set_width(w);
-        }
-        if c.height() != h {
-            c.set_height(h);
-        }
-    }
+    dom::fit_canvas(&c, css_w, ASPECT, 120);
     let label = aria_label(b);
     if c.get_attribute("aria-label").as_deref() != Some(label.as_str()) {
         let _ = c.set_attribute("aria-label", &label);

@@ -28,6 +28,22 @@ pub fn client_width(c: &HtmlCanvasElement) -> i32 {
     w
 }
 
+/// Sizes the canvas's drawing buffer to its displayed width `css_w` (CSS px) and a height of
+/// `aspect` times that, at least `min_h`; touches the buffer only when a size changed (that
+/// clears it). Nothing happens while the canvas is not displayed (`css_w` 0).
+pub fn fit_canvas(c: &HtmlCanvasElement, css_w: i32, aspect: f64, min_h: u32) {
+    if css_w > 0 {
+        let w = css_w as u32;
+        let h = ((f64::from(w) * aspect) as u32).max(min_h);
+        if c.width() != w {
+            c.set_width(w);
+        }
+        if c.height() != h {
+            c.set_height(h);
+        }
+    }
+}
+
 /// Keeps `width` as the displayed width of the canvas `id`; returns the width kept before.
 pub fn keep_client_width(id: &str, width: i32) -> Option<i32> {
     CANVAS_WIDTHS.with(|m| m.borrow_mut().insert(id.to_string(), width))

@@ -24,7 +24,6 @@ use std::cell::RefCell;
 use std::fmt::Write as _;
 
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -1043,17 +1042,9 @@ fn draw_seed() -> Result<u64, String> {
 /// A canvas sized to its displayed width (height from `aspect`, at least `min_h`).
 fn sized_canvas(id: &str, aspect: f64, min_h: u32) -> Option<HtmlCanvasElement> {
     let c = by_id::<HtmlCanvasElement>(id)?;
-    let w = c.client_width();
-    if w > 0 {
-        let w = w as u32;
-        let h = ((f64::from(w) * aspect) as u32).max(min_h);
-        if c.width() != w {
-            c.set_width(w);
-        }
-        if c.height() != h {
-            c.set_height(h);
-        }
-    }
+    // (These two are not watched by the page's ResizeObserver and redraw at most every
+    // 150 ms, so the live width is read.)
+    dom::fit_canvas(&c, c.client_width(), aspect, min_h);
     Some(c)
 }
 
@@ -1358,7 +1349,7 @@ impl Panel {
             .as_ref()
             .map_or(100, SliceRunner::max_generations);
         if let Some(c) = sized_canvas("opt-convergence", 0.55, 220) {
-            let backend = CanvasBackend::with_canvas_object(c).ok_or("canvas has no 2D context")?;
+            let backend = super::canvas::FastCanvas::new(c).ok_or("canvas has no 2D context")?;
             draw_convergence(
                 &backend.into_drawing_area(),
                 &Convergence {
@@ -1388,7 +1379,7 @@ impl Panel {
             };
             let mut ch = chart::profile_chart(&profile, &overlays);
             ch.title = title.into();
-            let backend = CanvasBackend::with_canvas_object(c).ok_or("canvas has no 2D context")?;
+            let backend = super::canvas::FastCanvas::new(c).ok_or("canvas has no 2D context")?;
             chart::draw_xy(&backend.into_drawing_area(), &ch).map_err(|e| e.to_string())?;
         }
         Ok(())
