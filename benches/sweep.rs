@@ -1,8 +1,10 @@
 //! Benchmark harness (prints figures; not a timed test): one car + truck sweep at 5–100 km/h
 //! step 5 for a 5-term Fourier hump (paper Case I), as the optimizer evaluates it, and the
-//! full-figure sweep the page draws (both vehicles, 5–120 km/h step 1).
+//! sweeps the page draws (both vehicles, 5–120 km/h step 1): seat + tire loads, what a drag
+//! recomputes for the seat chart and the lift-off speeds, and every figure.
 //!
-//! Run: `cargo bench --bench sweep`.
+//! Run: `cargo bench --bench sweep` (or `cargo bench --bench sweep -- <text>`: only the
+//! benchmarks whose label holds <text>).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -12,6 +14,15 @@ use hump::model::Vehicle;
 use hump::profile::preset;
 
 fn time<F: FnMut()>(label: &str, iters: usize, mut f: F) -> f64 {
+    // `cargo bench --bench sweep -- <text>` runs only the benchmarks whose label holds <text>
+    // (handy under a profiler); cargo's own flags start with '-'.
+    let filters: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    if !filters.iter().all(|f| label.contains(f.as_str())) {
+        return f64::NAN;
+    }
     // Warm up, then take the best of 5 rounds of `iters` runs (least disturbed by other load).
     for _ in 0..iters.min(20) {
         f();
@@ -61,6 +72,15 @@ fn main() {
         },
     );
     let page = speed_grid(5.0, 120.0, 1.0).expect("grid");
+    time(
+        "page drag sweep: car + truck, 116 speeds, seat + tire loads",
+        20,
+        || {
+            for ev in [&car, &truck] {
+                black_box(ev.seats_and_loads(black_box(&hump), &page).expect("eval"));
+            }
+        },
+    );
     time(
         "page sweep: car + truck, 116 speeds, every figure + gap",
         10,

@@ -114,7 +114,11 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    // HUMP_PROPTEST_CASES=N runs N cases instead of CI's 48 (a longer search).
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("HUMP_PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48),
+        ..ProptestConfig::default()
+    })]
 
     /// The optimizer's space (a_n in ±0.2 m, scaled to a 10 cm hump as the model is linear;
     /// L in 0.5–6 m; any speed; any valid vehicle): every closed-form path (seat only, seat and
@@ -159,6 +163,66 @@ proptest! {
                     "{path} tire {k}: {got} vs reference {want}");
             }
         }
+    }
+}
+
+/// A case the random search found (1,500 cases, 2026-12-13): the seat peak sits 2.7 ms after
+/// the front wheel leaves the hump and its sample is the edge itself; from there Newton's steps
+/// left the peak's basin, and the seat-only path reported 6.825 m/s² for 6.851 (0.37 % low).
+/// A refinement that does not converge now searches the sample's whole neighbourhood.
+#[test]
+fn seat_peak_just_after_an_edge_is_refined() {
+    let car = Vehicle::from_json(
+        r#"{"kind":"car","m_s":40.0,"k_d":25250.0,"c_d":1910.0161481257885,
+            "b3":0.7855477237323749,"m_b":975.4760614205147,"i_b":2353.353020931798,
+            "b1":0.7080921632717678,"b2":1.1955682727369914,"k_sf":8500.0,
+            "c_sf":2514.7319395543186,"k_sr":26405.42115736278,"c_sr":2380.3008139438844,
+            "m_wf":20.0,"m_wr":22.5,"k_tf":325477.9030003047,"c_tf":0.0,
+            "k_tr":342057.3554348124,"c_tr":0.0,"h_gc":0.075}"#,
+    )
+    .unwrap();
+    let a = [
+        -0.016089191978990214,
+        0.0,
+        0.0,
+        0.11604470332286372,
+        -0.07523087211247335,
+        0.04673736777914357,
+    ];
+    let l = 3.3424865426738024;
+    let raw = Profile::Fourier {
+        coefficients_m: a.to_vec(),
+        length_m: l,
+    };
+    let peak = raw.stats().height_m;
+    let hump = Profile::Fourier {
+        coefficients_m: a.iter().map(|x| x * 0.1 / peak).collect(),
+        length_m: l,
+    };
+    let speed = 9.320373684001147;
+    let model = car.build().unwrap();
+    let ev = Evaluator::with_options(model.clone(), EvalOptions::default()).unwrap();
+    assert!(ev.uses_closed_form(&hump));
+    let run = ev.crossing(&hump, speed).unwrap();
+    let f_road = a.len() as f64 * speed / 3.6 / (2.0 * l);
+    let r = common::reference(
+        &model,
+        &hump,
+        speed / 3.6,
+        run.t.last().unwrap().min(run.rear_exit_s + 1.5),
+        1e-10,
+        (1.0 / (150.0 * f_road)).min(2e-4),
+    );
+    for (path, got) in [
+        ("seat-only", ev.peak_seat(&hump, speed).unwrap()),
+        ("seat-and-loads", ev.seat_and_loads(&hump, speed).unwrap().0),
+        ("report", ev.report(&hump, speed).unwrap().peak_seat_acc_ms2),
+    ] {
+        assert!(
+            (got - r.peak_seat_acc).abs() <= 2e-3 * r.peak_seat_acc,
+            "{path}: {got} vs reference {}",
+            r.peak_seat_acc
+        );
     }
 }
 

@@ -8,7 +8,8 @@
 //! free modes decay after an edge, and a harmonic or mode whose amplitude is below 1e-4 of the
 //! probe's largest excursion so far does not hold the step down — doubling up to 64 times the
 //! base step. Every sampled local extreme within 15 % of the largest is refined by Newton's
-//! method on the exact closed form; next to a wheel entry or exit, where tire loads kink, the
+//! method on the exact closed form (of a tire load only the minima: its figure is the smallest
+//! load, and refining its maxima was half of the refinement work); next to a wheel entry or exit, where tire loads kink, the
 //! stretch between the edge and its neighbouring sample is searched for a root of the
 //! derivative. After the rear wheel leaves, sampling stops as soon as a bound on the free
 //! response proves that no later time can exceed the extremes found. Accuracy is checked
@@ -68,7 +69,8 @@ pub enum Want {
 /// Extremes of one crossing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Extremes {
-    /// Largest |probe| per probe index (see [`probe`]); NaN for probes not computed.
+    /// Largest |probe| per probe index (see [`probe`]); NaN for probes not computed. For the
+    /// tire loads, whose figure is their minimum, the largest sampled value (not refined).
     pub abs_max: [f64; probe::COUNT],
     /// Smallest value per probe.
     pub min: [f64; probe::COUNT],
@@ -712,7 +714,8 @@ impl Modal {
                         continue;
                     }
                     let around = (tj - prev_t[1]).max(prev_t[1] - prev_t[0]).max(h);
-                    if y1.abs() >= y2.abs()
+                    if !is_load(p)
+                        && y1.abs() >= y2.abs()
                         && y1.abs() >= sum.abs()
                         && y1.abs() >= 0.85 * ex.abs_max[p]
                     {
@@ -755,7 +758,9 @@ impl Modal {
                                 } else {
                                     (prev_t[1], d_pre[pi])
                                 };
-                                if d_lo * d < 0.0 {
+                                // (A tire load's maximum is not wanted: only a falling
+                                // load brackets a candidate.)
+                                if d_lo * d < 0.0 && !(is_load(p) && d_lo > 0.0) {
                                     let ext = if y1.abs() > sum.abs() { y1 } else { sum };
                                     cands.push(Cand {
                                         pi,
@@ -857,7 +862,9 @@ impl Modal {
                             .sum();
                         let off = offsets[pi];
                         let tiny = bound < 1e-12 * (1.0 + ex.abs_max[p]);
-                        tiny || (off.abs() + bound <= ex.abs_max[p] && off - bound >= ex.min[p])
+                        let below = off - bound >= ex.min[p];
+                        // A tire load counts by its minimum only.
+                        tiny || (below && (is_load(p) || off.abs() + bound <= ex.abs_max[p]))
                     });
                     if done || tj > rear_exit + 120.0 {
                         // The last sample may be the top of an extreme that no later sample
@@ -869,21 +876,10 @@ impl Modal {
                                 si,
                                 t: prev_t[1],
                                 h,
-                                is_min: false,
+                                is_min: is_load(probes[pi]),
                                 y: yl,
                                 edge: false,
                             });
-                            if is_load(probes[pi]) {
-                                cands.push(Cand {
-                                    pi,
-                                    si,
-                                    t: prev_t[1],
-                                    h,
-                                    is_min: true,
-                                    y: yl,
-                                    edge: false,
-                                });
-                            }
                         }
                         break;
                     }
@@ -951,53 +947,29 @@ impl Modal {
                 (tc - h, tc + h)
             };
             if edge {
-                // The roots of y' inside the bracket: y' on 8 equal parts of it (a bracket may
-                // hold more than one extreme), then bisection in every part where y' changes
-                // sign, down to 1e-12 of the bracket (this path is rare; bisection cannot stall
-                // the way Newton's steps can).
-                const PARTS: usize = 8;
-                let d_end = exact(tc + h).1;
-                let (mut lo_t, mut lo_d) = (tc, exact(tc).1);
-                for k in 1..=PARTS {
-                    let tk = tc + h * k as f64 / PARTS as f64;
-                    let dk = if k == PARTS { d_end } else { exact(tk).1 };
-                    if lo_d * dk < 0.0 {
-                        let rising = lo_d < 0.0;
-                        let (mut a, mut b) = (lo_t, tk);
-                        // (At most 64 halvings: the floats between a and b run out first.)
-                        for _ in 0..64 {
-                            if b - a <= 1e-12 * h {
-                                break;
-                            }
-                            let m = 0.5 * (a + b);
-                            let d1 = exact(m).1;
-                            if d1 == 0.0 {
-                                (a, b) = (m, m);
-                            } else if (d1 < 0.0) == rising {
-                                a = m;
-                            } else {
-                                b = m;
-                            }
-                        }
-                        let t = 0.5 * (a + b);
-                        let yv = exact(t).0;
-                        keep(&mut ex, &mut refined_liftoff, p, is_min, yv, t);
-                    }
-                    (lo_t, lo_d) = (tk, dk);
-                }
+                extremes_between(&mut exact, tc, tc + h, 8, |t, y| {
+                    keep(&mut ex, &mut refined_liftoff, p, is_min, y, t)
+                });
                 continue;
             }
             // Newton on y' = 0 from the sample, kept inside the sample's neighbourhood; once the
             // step is small, the Taylor value at the vertex ends it (error of the order of the
-            // third derivative times step³).
+            // third derivative times step³). Newton's steps can leave the basin of the extreme
+            // the samples framed (a fast component bends y'' the wrong way between the sample
+            // and the extreme): when they do not converge, the whole neighbourhood is searched.
             let mut t = tc;
             let mut best = ys;
             let mut t_best = tc;
+            let mut converged = false;
             for _ in 0..6 {
                 let (y0, d1, d2) = exact(t);
                 if (is_min && y0 < best) || (!is_min && y0.abs() > best.abs()) {
                     best = y0;
                     t_best = t;
+                }
+                if d1 == 0.0 {
+                    converged = true;
+                    break;
                 }
                 // An extremum of the right kind: a maximum of |y| (y'' against y) or a minimum.
                 let right_kind = if is_min { d2 > 0.0 } else { d2 * y0 < 0.0 };
@@ -1010,11 +982,17 @@ impl Modal {
                     if (is_min && yv < best) || (!is_min && yv.abs() > best.abs()) {
                         best = yv;
                     }
+                    converged = true;
                     break;
                 }
                 t = (t + step).clamp(lo, hi);
             }
             keep(&mut ex, &mut refined_liftoff, p, is_min, best, t_best);
+            if !converged {
+                extremes_between(&mut exact, lo, hi, 16, |t, y| {
+                    keep(&mut ex, &mut refined_liftoff, p, is_min, y, t)
+                });
+            }
         }
         for (w, p) in [probe::LOAD_FRONT, probe::LOAD_REAR]
             .into_iter()
@@ -1036,6 +1014,52 @@ impl Modal {
         }
         *decay_store = decay.1;
         Ok(ex)
+    }
+}
+
+/// Every extreme of y in [a, b], given y, y', y'' by `exact`: y' on `parts` equal parts of the
+/// interval (it may hold more than one extreme), then bisection in every part where y' changes
+/// sign, down to 1e-7 of the interval; `found(t, y)` for each. Bisection cannot stall the way
+/// Newton's steps can, and at an extreme the value's error is quadratic in the time's (here
+/// of the order of 1e-14 of the probe's range).
+fn extremes_between(
+    exact: &mut impl FnMut(f64) -> (f64, f64, f64),
+    a: f64,
+    b: f64,
+    parts: usize,
+    mut found: impl FnMut(f64, f64),
+) {
+    let span = b - a;
+    let (mut lo_t, mut lo_d) = (a, exact(a).1);
+    for k in 1..=parts {
+        let tk = if k == parts {
+            b
+        } else {
+            a + span * k as f64 / parts as f64
+        };
+        let dk = exact(tk).1;
+        if lo_d * dk < 0.0 {
+            let rising = lo_d < 0.0;
+            let (mut l, mut r) = (lo_t, tk);
+            // (At most 64 halvings: the floats between l and r run out first.)
+            for _ in 0..64 {
+                if r - l <= 1e-7 * span {
+                    break;
+                }
+                let m = 0.5 * (l + r);
+                let d1 = exact(m).1;
+                if d1 == 0.0 {
+                    (l, r) = (m, m);
+                } else if (d1 < 0.0) == rising {
+                    l = m;
+                } else {
+                    r = m;
+                }
+            }
+            let t = 0.5 * (l + r);
+            found(t, exact(t).0);
+        }
+        (lo_t, lo_d) = (tk, dk);
     }
 }
 
