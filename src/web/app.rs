@@ -656,6 +656,11 @@ const NEAR_MARGIN: &str = "100% 0px 100% 0px";
 /// not drawn; when it comes near, it is drawn from the current results before it shows. The
 /// watched crossings are simulated only while one of their views (comfort table, side view,
 /// time histories) is near, and when one comes near.
+///
+/// Every canvas of the page (the optimizer's too) is also made `visibility: hidden` while far:
+/// with software compositing Chromium copies each painted canvas into a new resource at every
+/// commit, drawn or not (about 1 ms a frame of a drag for the crossing's two large canvases on
+/// the 2-core VM), and a hidden one is not painted. Visibility leaves the layout alone.
 fn observe_views() -> Result<(), JsValue> {
     let cb = Closure::<dyn FnMut(js_sys::Array)>::new(|entries: js_sys::Array| {
         with_app(|app| {
@@ -663,7 +668,18 @@ fn observe_views() -> Result<(), JsValue> {
                 let Ok(entry) = entry.dyn_into::<web_sys::IntersectionObserverEntry>() else {
                     continue;
                 };
-                let id = entry.target().id();
+                let target = entry.target();
+                if let Some(c) = target.dyn_ref::<HtmlCanvasElement>() {
+                    let _ = c.style().set_property(
+                        "visibility",
+                        if entry.is_intersecting() {
+                            "visible"
+                        } else {
+                            "hidden"
+                        },
+                    );
+                }
+                let id = target.id();
                 if let Some(v) = View::of_canvas(&id) {
                     app.near[v as usize] = entry.is_intersecting();
                 } else if id == "comfort" {
@@ -687,9 +703,9 @@ fn observe_views() -> Result<(), JsValue> {
     init.set_root_margin(NEAR_MARGIN);
     let observer =
         web_sys::IntersectionObserver::new_with_options(cb.as_ref().unchecked_ref(), &init)?;
-    for id in View::ALL
-        .map(View::canvas_id)
+    for id in CANVASES
         .into_iter()
+        .chain(super::optimize::CANVASES)
         .chain(["comfort"])
     {
         if let Some(e) = by_id::<Element>(id) {

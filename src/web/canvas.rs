@@ -9,9 +9,11 @@
 //! - **No redundant state.** Stroke and fill colours, line width, font, alignment and baseline
 //!   are set only when they change (each set is a string built in wasm and parsed by the
 //!   browser).
-//! - **One stroke per run of lines.** Consecutive opaque lines and paths of one style (grid
-//!   lines, the dashes of a dashed series) go into one canvas path, stroked once when the style
-//!   changes or anything else is drawn, so the z-order is kept.
+//! - **One stroke per run of lines.** Consecutive opaque lines and paths of one style (the
+//!   dashes of a dashed series) go into one canvas path, stroked once when the style changes or
+//!   anything else is drawn, so the z-order is kept.
+//! - **Grid lines are rectangles.** A horizontal or vertical line is filled as the rectangle
+//!   its stroke covers: the same pixels, a fraction of the raster time in a software canvas.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -231,20 +233,30 @@ impl DrawingBackend for FastCanvas {
         if color.alpha == 0.0 {
             return Ok(());
         }
-        // Horizontal and vertical lines on the half pixel, as plotters-canvas does (crisp).
-        let (mut a, mut b) = (
+        let width = style.stroke_width();
+        if from.0 == to.0 || from.1 == to.1 {
+            // A horizontal or vertical line is the rectangle its stroke would cover (on the
+            // half pixel, as plotters-canvas strokes it, with butt caps): the same pixels, but
+            // a rectangle fill is a plain blit in a software canvas where a stroked path is
+            // scan-converted with antialiasing (grid lines were most of a chart's raster time).
+            self.flush();
+            self.set_fill(&css(color));
+            let w = f64::from(width.max(1));
+            let (x0, x1) = (from.0.min(to.0), from.0.max(to.0));
+            let (y0, y1) = (from.1.min(to.1), from.1.max(to.1));
+            if from.0 == to.0 {
+                let x = f64::from(from.0) - 0.5 - 0.5 * w;
+                self.ctx.fill_rect(x, f64::from(y0), w, f64::from(y1 - y0));
+            } else {
+                let y = f64::from(from.1) - 0.5 - 0.5 * w;
+                self.ctx.fill_rect(f64::from(x0), y, f64::from(x1 - x0), w);
+            }
+            return Ok(());
+        }
+        let (a, b) = (
             (f64::from(from.0), f64::from(from.1)),
             (f64::from(to.0), f64::from(to.1)),
         );
-        if from.0 == to.0 {
-            a.0 -= 0.5;
-            b.0 -= 0.5;
-        }
-        if from.1 == to.1 {
-            a.1 -= 0.5;
-            b.1 -= 0.5;
-        }
-        let width = style.stroke_width();
         let joined = self.join(color, width);
         if !joined {
             self.set_stroke(&css(color), width);

@@ -47,6 +47,9 @@ use crate::G;
 /// Time budget of one slice of generations, ms (half a 60 Hz frame).
 pub const SLICE_BUDGET_MS: f64 = 8.0;
 
+/// The panel's canvases: the convergence chart and the best hump so far.
+pub const CANVASES: [&str; 2] = ["opt-convergence", "opt-best-chart"];
+
 /// While the user drags or types elsewhere on the page, slices wait this long after the last
 /// input event (ms), so the page's own repaint gets the frame (a generation may take longer
 /// than a frame).
@@ -1348,7 +1351,7 @@ impl Panel {
             .runner
             .as_ref()
             .map_or(100, SliceRunner::max_generations);
-        if let Some(c) = sized_canvas("opt-convergence", 0.55, 220) {
+        if let Some(c) = sized_canvas(CANVASES[0], 0.55, 220) {
             let backend = super::canvas::FastCanvas::new(c).ok_or("canvas has no 2D context")?;
             draw_convergence(
                 &backend.into_drawing_area(),
@@ -1360,7 +1363,7 @@ impl Panel {
             )
             .map_err(|e| e.to_string())?;
         }
-        if let Some(c) = sized_canvas("opt-best-chart", 0.55, 220) {
+        if let Some(c) = sized_canvas(CANVASES[1], 0.55, 220) {
             let mut overlays = ProfileOverlays::default();
             if let Ok(s) = crate::profile::preset("standard") {
                 overlays.references.push(("standard hump".into(), s));
