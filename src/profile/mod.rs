@@ -283,12 +283,17 @@ impl Profile {
         };
         let n = STATS_GRID.max(8 * knots);
         let grid: Vec<f64> = (0..=n).map(|i| length * i as f64 / n as f64).collect();
+        // One pass gives h and h' on the grid (the page shows these numbers every frame of a
+        // drag: three passes were half a millisecond in wasm); each maximum is then refined.
+        let (hs, ss): (Vec<f64>, Vec<f64>) = grid.iter().map(|&x| sampler.height_slope(x)).unzip();
         let height = |x: f64| sampler.height(x);
         let depth = |x: f64| -sampler.height(x);
         let steepness = |x: f64| sampler.slope(x).abs();
-        let (_, top) = refined_max(&grid, &height);
-        let (dip_x, dip) = refined_max(&grid, &depth);
-        let (_, max_slope) = refined_max(&grid, &steepness);
+        let (_, top) = refined_max(&grid, &hs, &height);
+        let depths: Vec<f64> = hs.iter().map(|h| -h).collect();
+        let (dip_x, dip) = refined_max(&grid, &depths, &depth);
+        let steep: Vec<f64> = ss.iter().map(|s| s.abs()).collect();
+        let (_, max_slope) = refined_max(&grid, &steep, &steepness);
         let has_dip = dip > DIP_TOLERANCE_M;
         ProfileStats {
             height_m: top,
@@ -499,6 +504,14 @@ impl ProfileSampler {
         }
     }
 
+    /// (h, dh/dx) at x: both for the price of one where the closed form gives them together.
+    pub fn height_slope(&self, x: f64) -> (f64, f64) {
+        match &self.inner {
+            SamplerKind::Analytic(p) => analytic(p, x),
+            SamplerKind::Spline(s) => (s.height(x), s.slope(x)),
+        }
+    }
+
     /// dh/dx (dimensionless); 0 outside [0, L].
     pub fn slope(&self, x: f64) -> f64 {
         match &self.inner {
@@ -634,13 +647,12 @@ fn ramp_up(ramp: Ramp, lr: f64, h: f64, x: f64) -> (f64, f64) {
     }
 }
 
-/// Finds max f over the grid, then refines by golden-section search between the neighbours of
-/// the best grid point. Returns (x, f(x)) of the best point found.
-fn refined_max(grid: &[f64], f: &dyn Fn(f64) -> f64) -> (f64, f64) {
+/// Finds the max of `values` (f on `grid`), then refines by golden-section search on f between
+/// the neighbours of the best grid point. Returns (x, f(x)) of the best point found.
+fn refined_max(grid: &[f64], values: &[f64], f: &dyn Fn(f64) -> f64) -> (f64, f64) {
     let mut best = (0.0, f64::NEG_INFINITY);
     let mut best_i = 0;
-    for (i, &x) in grid.iter().enumerate() {
-        let v = f(x);
+    for (i, (&x, &v)) in grid.iter().zip(values).enumerate() {
         if v > best.1 {
             best = (x, v);
             best_i = i;
