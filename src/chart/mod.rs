@@ -207,14 +207,52 @@ pub fn draw_xy<DB: DrawingBackend>(
             .map(|r| padded(r, 0.08))
         })
         .unwrap_or((0.0, 1.0));
-    let mut ctx = ChartBuilder::on(area)
-        .caption(&chart.title, (FONT, fs + 2))
-        .margin(8)
-        .margin_right(16)
-        .x_label_area_size(fs * 3)
-        .y_label_area_size(fs * 4)
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-        .map_err(err)?;
+    let body = area.titled(&chart.title, (FONT, fs + 2)).map_err(err)?;
+    // `below`: px kept under the axis for a legend that would hide data in every corner.
+    let build = |below: u32| {
+        ChartBuilder::on(&body)
+            .margin(8)
+            .margin_right(fs * 2)
+            .margin_bottom(8 + below)
+            .x_label_area_size(fs * 3)
+            .y_label_area_size(fs * 4)
+            .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+            .map_err(err)
+    };
+    let mut ctx = build(0)?;
+    // The legend: one entry per labelled series that has a point to show.
+    let legend: Vec<(&str, RGBColor, Stroke)> = chart
+        .series
+        .iter()
+        .filter(|s| {
+            !s.label.is_empty()
+                && s.x
+                    .iter()
+                    .zip(&s.y)
+                    .any(|(x, y)| x.is_finite() && y.is_finite())
+        })
+        .map(|s| (s.label.as_str(), s.color, s.stroke))
+        .collect();
+    let placement = if legend.is_empty() {
+        None
+    } else {
+        let (px, py) = ctx.plotting_area().get_pixel_range();
+        let ink = ink_of(chart, |x, y| {
+            let (bx, by) = ctx.backend_coord(&(x, y));
+            (bx - px.start, by - py.start)
+        });
+        let plot = ctx.plotting_area().strip_coord_spec();
+        let boxed = legend_box(&plot, &legend, fs - 1)?;
+        match best_corner(&plot, &boxed, &ink) {
+            Some(at) => Some(Legend::Corner(boxed, at)),
+            None => {
+                let (bw, _) = body.dim_in_pixel();
+                let row = legend_rows(&body, &legend, fs - 1, bw.saturating_sub(fs * 4 + 16))?;
+                ctx = build(row.height)?;
+                Some(Legend::Below(row))
+            }
+        }
+    };
     let (plot_w, _) = ctx.plotting_area().dim_in_pixel();
     // The fine grid is one canvas stroke per line; small panels read better without it.
     let light = if plot_w < 420 {
@@ -231,9 +269,10 @@ pub fn draw_xy<DB: DrawingBackend>(
         .bold_line_style(RGBColor(0xd4, 0xd4, 0xd4))
         .x_labels(8)
         .y_labels(6)
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(err)?;
-    let mut legend: Vec<(&str, RGBColor, Stroke)> = Vec::new();
     for s in &chart.series {
         let color = s.color;
         // Split at non-finite values so that gaps stay gaps.
@@ -247,7 +286,7 @@ pub fn draw_xy<DB: DrawingBackend>(
                 segments.push(Vec::new());
             }
         }
-        for (k, seg) in segments.into_iter().enumerate() {
+        for seg in segments {
             if seg.is_empty() {
                 continue;
             }
@@ -269,9 +308,6 @@ pub fn draw_xy<DB: DrawingBackend>(
                     )
                     .map_err(err)?,
             };
-            if k == 0 && !s.label.is_empty() {
-                legend.push((&s.label, color, s.stroke));
-            }
         }
     }
     for (x, color, label) in &chart.vlines {
@@ -305,10 +341,24 @@ pub fn draw_xy<DB: DrawingBackend>(
         ))
         .map_err(err)?;
     }
-    if !legend.is_empty() {
-        draw_legend(&ctx.plotting_area().strip_coord_spec(), &legend, fs - 1)?;
-    }
     let (px, py) = ctx.plotting_area().get_pixel_range();
+    match placement {
+        Some(Legend::Corner(boxed, at)) => {
+            draw_legend_box(&ctx.plotting_area().strip_coord_spec(), &legend, &boxed, at)?
+        }
+        Some(Legend::Below(row)) => {
+            // Under the axis title, from the plot's left edge.
+            let (_, ah) = area.dim_in_pixel();
+            draw_legend_rows(
+                area,
+                &legend,
+                &row,
+                px.start,
+                ah as i32 - 6 - row.height as i32,
+            )?
+        }
+        None => {}
+    }
     area.present().map_err(err)?;
     Ok(PlotFrame {
         px: (px.start, px.end),
@@ -318,26 +368,88 @@ pub fn draw_xy<DB: DrawingBackend>(
     })
 }
 
-/// The legend box at the upper left of the plotting area, laid out as plotters' own series
-/// labels are (30 px of sample, 10 px margins, lines 1.25 font sizes apart), but measured
-/// through the backend: plotters' series labels measure text through its font, which in the
-/// browser adds a `<span>` to the page and forces a layout of the whole document per label.
-fn draw_legend<DB: DrawingBackend>(
+/// A tick label: the value with as many decimals as it has (up to 6), so that a speed reads
+/// "20" rather than "20.0" and a step of 0.25 keeps both digits.
+pub fn tick_label(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
+/// Where a chart's legend goes.
+enum Legend {
+    /// In the plotting area, at this corner (area pixels).
+    Corner(LegendBox, (i32, i32)),
+    /// In rows under the plot (every corner would hide data).
+    Below(LegendRows),
+}
+
+/// A legend laid out as plotters' own series labels are (30 px of sample, 10 px margins,
+/// lines 1.25 font sizes apart), but measured through the backend: plotters' series labels
+/// measure text through its font, which in the browser adds a `<span>` to the page and forces
+/// a layout of the whole document per label.
+struct LegendBox {
+    /// (entry, text, top offset, height) per line.
+    lines: Vec<(usize, String, i32, i32)>,
+    w: i32,
+    h: i32,
+    style: TextStyle<'static>,
+}
+
+const LEGEND_SAMPLE: i32 = 30;
+const LEGEND_MARGIN: i32 = 10;
+const LEGEND_INSET: i32 = 5;
+
+/// Every point a legend should not hide: the series' points, their lines followed every 8 px
+/// (a long straight piece has no points of its own), and the markers, through `to_px`.
+fn ink_of(chart: &XyChart, to_px: impl Fn(f64, f64) -> (i32, i32)) -> Vec<(i32, i32)> {
+    let mut ink = Vec::new();
+    for s in &chart.series {
+        let mut last: Option<(i32, i32)> = None;
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            if !(x.is_finite() && y.is_finite()) {
+                last = None;
+                continue;
+            }
+            let p = to_px(x, y);
+            if let (Some(q), false) = (last, matches!(s.stroke, Stroke::Points(_))) {
+                let steps = ((p.0 - q.0).abs().max((p.1 - q.1).abs()) / 8).min(512);
+                for k in 1..steps {
+                    let f = f64::from(k) / f64::from(steps);
+                    ink.push((
+                        q.0 + (f * f64::from(p.0 - q.0)) as i32,
+                        q.1 + (f * f64::from(p.1 - q.1)) as i32,
+                    ));
+                }
+            }
+            ink.push(p);
+            last = Some(p);
+        }
+    }
+    for m in &chart.markers {
+        ink.push(to_px(m.x, m.y));
+    }
+    ink
+}
+
+/// Lays the legend out for `area` (a label wider than the area wraps at spaces onto lines of
+/// its own: a long design description on a narrow screen).
+fn legend_box<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(&str, RGBColor, Stroke)],
     font_px: u32,
-) -> Result<(), ChartError> {
-    const SAMPLE: i32 = 30;
-    const MARGIN: i32 = 10;
-    const AT: (i32, i32) = (5, 5);
+) -> Result<LegendBox, ChartError> {
     let style: TextStyle = (FONT, font_px).into_font().into();
-    // A label wider than the area wraps at spaces onto lines of its own (a long design
-    // description on a narrow screen).
-    let max_w = (area.dim_in_pixel().0 as i32 - AT.0 - SAMPLE - 2 * MARGIN - 4).max(40);
+    let max_w =
+        (area.dim_in_pixel().0 as i32 - LEGEND_INSET - LEGEND_SAMPLE - 2 * LEGEND_MARGIN - 4)
+            .max(40);
     let width = |t: &str| -> Result<i32, ChartError> {
         Ok(area.estimate_text_size(t, &style).map_err(err)?.0 as i32)
     };
-    // (entry, text, top offset, height) per drawn line.
     let mut lines: Vec<(usize, String, i32, i32)> = Vec::with_capacity(entries.len());
     let (mut w, mut h) = (0i32, 0i32);
     let mut row = 0usize;
@@ -361,35 +473,142 @@ fn draw_legend<DB: DrawingBackend>(
             row += 1;
         }
     }
-    let (w, h) = (w + SAMPLE + 2 * MARGIN, h + 2 * MARGIN);
-    let corners = [AT, (AT.0 + w, AT.1 + h)];
+    Ok(LegendBox {
+        lines,
+        w: w + LEGEND_SAMPLE + 2 * LEGEND_MARGIN,
+        h: h + 2 * LEGEND_MARGIN,
+        style,
+    })
+}
+
+/// The corner of `area` where the legend hides none of `ink` (upper left first, then upper
+/// right, lower left, lower right); None when it would hide data in every corner.
+fn best_corner<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    boxed: &LegendBox,
+    ink: &[(i32, i32)],
+) -> Option<(i32, i32)> {
+    let (aw, ah) = area.dim_in_pixel();
+    let far_x = (aw as i32 - LEGEND_INSET - boxed.w).max(LEGEND_INSET);
+    let far_y = (ah as i32 - LEGEND_INSET - boxed.h).max(LEGEND_INSET);
+    [
+        (LEGEND_INSET, LEGEND_INSET),
+        (far_x, LEGEND_INSET),
+        (LEGEND_INSET, far_y),
+        (far_x, far_y),
+    ]
+    .into_iter()
+    .find(|&(x0, y0)| {
+        !ink.iter()
+            .any(|&(x, y)| x >= x0 && x <= x0 + boxed.w && y >= y0 && y <= y0 + boxed.h)
+    })
+}
+
+/// Draws a laid-out legend box with its upper left corner at `at` of `area`.
+fn draw_legend_box<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(&str, RGBColor, Stroke)],
+    boxed: &LegendBox,
+    at: (i32, i32),
+) -> Result<(), ChartError> {
+    let corners = [at, (at.0 + boxed.w, at.1 + boxed.h)];
     area.draw(&Rectangle::new(corners, WHITE.mix(0.85).filled()))
         .map_err(err)?;
     area.draw(&Rectangle::new(corners, RGBColor(0xbb, 0xbb, 0xbb)))
         .map_err(err)?;
     let mut previous = None;
-    for (i, text, y, dy) in lines {
-        let (_, color, stroke) = entries[i];
-        let top = AT.1 + MARGIN + y;
+    for (i, text, y, dy) in &boxed.lines {
+        let (_, color, stroke) = entries[*i];
+        let top = at.1 + LEGEND_MARGIN + y;
         area.draw(&Text::new(
-            text,
-            (AT.0 + SAMPLE + MARGIN, top),
-            style.clone(),
+            text.clone(),
+            (at.0 + LEGEND_SAMPLE + LEGEND_MARGIN, top),
+            boxed.style.clone(),
         ))
         .map_err(err)?;
         // The sample beside the first line of each entry.
-        if previous == Some(i) {
+        if previous == Some(*i) {
             continue;
         }
-        previous = Some(i);
-        let (x, y) = (AT.0 + MARGIN, top + dy / 2);
-        match stroke {
-            Stroke::Points(r) => area.draw(&Circle::new((x + 9, y), r.max(3), color.filled())),
-            Stroke::Solid(wd) | Stroke::Dashed(wd) => area.draw(&PathElement::new(
-                vec![(x, y), (x + 18, y)],
-                color.stroke_width(wd.max(2)),
-            )),
+        previous = Some(*i);
+        draw_sample(area, color, stroke, (at.0 + LEGEND_MARGIN, top + dy / 2))?;
+    }
+    Ok(())
+}
+
+/// A legend's line or dot sample, 18 px wide from `(x, y)` (its middle height).
+fn draw_sample<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    color: RGBColor,
+    stroke: Stroke,
+    (x, y): (i32, i32),
+) -> Result<(), ChartError> {
+    match stroke {
+        Stroke::Points(r) => area.draw(&Circle::new((x + 9, y), r.max(3), color.filled())),
+        Stroke::Solid(wd) | Stroke::Dashed(wd) => area.draw(&PathElement::new(
+            vec![(x, y), (x + 18, y)],
+            color.stroke_width(wd.max(2)),
+        )),
+    }
+    .map_err(err)
+}
+
+/// A legend in rows under the plot: entries side by side, wrapping at `max_w` px.
+struct LegendRows {
+    /// (entry, x offset, row) per entry.
+    at: Vec<(usize, i32, i32)>,
+    line_h: i32,
+    height: u32,
+    style: TextStyle<'static>,
+}
+
+fn legend_rows<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(&str, RGBColor, Stroke)],
+    font_px: u32,
+    max_w: u32,
+) -> Result<LegendRows, ChartError> {
+    const GAP: i32 = 18;
+    let style: TextStyle = (FONT, font_px).into_font().into();
+    let line_h = (f64::from(font_px) * 1.35).round() as i32;
+    let (mut x, mut row) = (0i32, 0i32);
+    let mut at = Vec::with_capacity(entries.len());
+    for (i, (label, _, _)) in entries.iter().enumerate() {
+        let w = 24 + area.estimate_text_size(label, &style).map_err(err)?.0 as i32;
+        if x > 0 && x + w > max_w as i32 {
+            (x, row) = (0, row + 1);
         }
+        at.push((i, x, row));
+        x += w + GAP;
+    }
+    Ok(LegendRows {
+        at,
+        line_h,
+        height: ((row + 1) * line_h + 4) as u32,
+        style,
+    })
+}
+
+/// Draws legend rows with their top left at `(x0, y0)` of `area`.
+fn draw_legend_rows<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(&str, RGBColor, Stroke)],
+    rows: &LegendRows,
+    x0: i32,
+    y0: i32,
+) -> Result<(), ChartError> {
+    for &(i, x, row) in &rows.at {
+        let (label, color, stroke) = entries[i];
+        let top = y0 + row * rows.line_h;
+        draw_sample(area, color, stroke, (x0 + x, top + rows.line_h / 2))?;
+        area.draw(&Text::new(
+            label.to_string(),
+            (
+                x0 + x + 24,
+                top + (rows.line_h - rows.style.font.get_size() as i32) / 2,
+            ),
+            rows.style.clone(),
+        ))
         .map_err(err)?;
     }
     Ok(())
