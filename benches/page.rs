@@ -1,7 +1,8 @@
 //! Browser benchmark of the release bundle: prints figures, asserts nothing.
 //!
 //! - Latency from an `input` event on `a1` until every view is repainted, p50/p95 over a
-//!   scripted drag of a1 ([`STEPS`] steps). With the page's bench hook (`window.humpBench`)
+//!   scripted drag of a1 ([`STEPS`] steps), the page scrolled to where a designer works: the
+//!   sweep chart in view, the (sticky) sliders beside it. With the page's bench hook (`window.humpBench`)
 //!   the page measures itself and its figures are printed, twice: as the page runs (views far
 //!   from the viewport are left out until they come near; the hook says which and how often),
 //!   and with every view simulated and drawn each frame. Either way the drag is also timed
@@ -112,6 +113,25 @@ fn bundle_size(dist: &Path) -> Step {
 /// Opens the page and times the drag, through the page's hook when it has one.
 async fn drag(browser: &Browser) -> Step {
     browser.open().await?;
+    // Where a designer works: the sweep chart in view (its bottom at the window's), the
+    // sliders beside it (their column is sticky). Then two frames for the page to learn which
+    // views are near.
+    let at = browser
+        .js_async(
+            "scroll the sweep chart into view",
+            "const done = arguments[0];\
+             const c = document.getElementById('sweep-chart');\
+             const r = c.getBoundingClientRect();\
+             window.scrollTo(0, Math.max(0, window.scrollY + r.bottom + 8 - window.innerHeight));\
+             requestAnimationFrame(() => requestAnimationFrame(() => {\
+               const a = document.getElementById('a1').getBoundingClientRect();\
+               done({ y: window.scrollY, h: window.innerHeight,\
+                      a1_visible: a.top >= 0 && a.bottom <= window.innerHeight });\
+             }));",
+            vec![],
+        )
+        .await?;
+    println!("page scrolled to the sweep chart: {at}");
     let hook = browser
         .js(
             "look for the bench hook",

@@ -648,9 +648,13 @@ impl View {
 }
 
 /// How far outside the viewport a view counts as near (the IntersectionObserver's root
-/// margin): one viewport height above and below, so that a view scrolled towards is drawn
-/// before it shows.
-const NEAR_MARGIN: &str = "100% 0px 100% 0px";
+/// margin): a tenth of the viewport height above and below. The observer reports a view
+/// coming near after the frame's layout and the next frame draws it, so a scroll of up to a
+/// tenth of the screen a frame finds it drawn; a faster one shows a strip of the previous
+/// picture (or of a hidden canvas) for one frame. A whole viewport height, as before, counted
+/// the crossing's views as near while the sweep chart was watched during a drag once
+/// sections 1 and 2 stood side by side: 5 ms a frame of views nobody could see.
+const NEAR_MARGIN: &str = "10% 0px 10% 0px";
 
 /// Watches the canvas views and the comfort table: a view far from the viewport (or hidden) is
 /// not drawn; when it comes near, it is drawn from the current results before it shows. The
@@ -2429,7 +2433,7 @@ async fn after_rendering() -> Result<(), JsValue> {
 ///   60 Hz) however little the page does, as the event is dispatched in a frame callback.
 ///
 /// `offscreen_skipped` counts, per canvas view, the repaints left out because the view was far
-/// from the viewport (more than a viewport height away, or hidden); such a view is drawn when it
+/// from the viewport (more than a tenth of the viewport height away, or hidden); such a view is drawn when it
 /// comes near. `near_views` lists the views drawn; `crossings_skipped` counts the evaluations
 /// that left out the watched crossings because none of their views (comfort table, side view,
 /// time histories) was near. With `all_views` every view counts as near for the run: the work

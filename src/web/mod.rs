@@ -7,7 +7,7 @@
 //! frame being made shows it; any other change, and any further event in that frame, only
 //! updates the [`state::Design`] and asks for an animation frame, which evaluates once: a burst
 //! of events costs one evaluation per frame. Every change updates the numbers and every canvas
-//! view near the viewport (within one viewport height); a view farther away, or hidden, is
+//! view near the viewport (within a tenth of its height); a view farther away, or hidden, is
 //! drawn from the current results when it comes near (an IntersectionObserver says when).
 //!
 //! Layout: [`state`] (the serde design, URL codec), `dom` (DOM helpers), `app` (the page's

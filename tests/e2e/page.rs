@@ -246,6 +246,15 @@ impl Run<'_> {
 
     async fn a1_moves_views(&self) -> Step {
         self.wait_liftoff_shown().await?;
+        // As a designer works: the sweep chart in view (the page draws views near the
+        // viewport only), the sliders beside it in their sticky column.
+        self.browser
+            .js(
+                "scroll the sweep chart into view",
+                "document.getElementById('sweep-chart').scrollIntoView({ block: 'end' });",
+                vec![],
+            )
+            .await?;
         self.settle().await?;
         let range = self.range("a1").await?;
         let target = if range.value < range.max {
