@@ -269,8 +269,8 @@ pub fn draw_xy<DB: DrawingBackend>(
         .bold_line_style(RGBColor(0xd4, 0xd4, 0xd4))
         .x_labels(8)
         .y_labels(6)
-        .x_label_formatter(&|v| tick_label(*v))
-        .y_label_formatter(&|v| tick_label(*v))
+        .x_label_formatter(&|v| plain_number(*v))
+        .y_label_formatter(&|v| plain_number(*v))
         .draw()
         .map_err(err)?;
     for s in &chart.series {
@@ -368,9 +368,9 @@ pub fn draw_xy<DB: DrawingBackend>(
     })
 }
 
-/// A tick label: the value with as many decimals as it has (up to 6), so that a speed reads
-/// "20" rather than "20.0" and a step of 0.25 keeps both digits.
-pub fn tick_label(v: f64) -> String {
+/// A number with as many decimals as it has (up to 6), without float noise: a tick label
+/// reads "20" rather than "20.0", a step of 0.25 keeps both digits, 0.1 + 0.2 is "0.3".
+pub fn plain_number(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" {
@@ -1496,6 +1496,21 @@ mod tests {
     use super::*;
     use crate::metrics::Evaluator;
     use plotters::backend::SVGBackend;
+
+    #[test]
+    fn plain_numbers_carry_only_their_decimals() {
+        for (v, want) in [
+            (20.0, "20"),
+            (0.25, "0.25"),
+            (0.1 + 0.2, "0.3"),
+            (-0.0, "0"),
+            (-1.5, "-1.5"),
+            (1e-7, "0"),
+            (120.0, "120"),
+        ] {
+            assert_eq!(plain_number(v), want, "{v}");
+        }
+    }
 
     fn svg<F: FnOnce(&DrawingArea<SVGBackend<'_>, Shift>)>(w: u32, h: u32, f: F) -> String {
         let mut out = String::new();

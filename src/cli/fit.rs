@@ -188,11 +188,5 @@ fn residuals(out: &mut String, f: &Fit) -> CliResult<()> {
 
 /// A reading in its own unit without float noise (0.08 m → "0.08", 80 mm → "80").
 fn fmt_g(v: f64) -> String {
-    let s = format!("{v:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.to_string()
-    }
+    hump::chart::plain_number(v)
 }
