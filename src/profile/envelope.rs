@@ -121,6 +121,12 @@ fn pick(kind: &str, car: f64, truck: f64) -> Result<f64> {
     }
 }
 
+/// Grid points of the disc's search per radius: the best grid point of each smooth piece is
+/// then refined by golden section, so the grid only has to land in the right hump of
+/// h(x') + √(r² − (x' − x)²); 50 a radius (a grid of a few millimetres for the tire radii)
+/// is 8 times cheaper than the 400 it was, for the page's live redraws.
+const DISC_GRID: f64 = 50.0;
+
 /// A profile prepared for repeated filtering: its evaluator and the points where it may kink.
 struct Prepared {
     sampler: ProfileSampler,
@@ -203,7 +209,7 @@ impl Prepared {
         };
         for (a, b) in self.pieces(x - r, x + r) {
             best = best.max(value(a)).max(value(b));
-            let m = ((b - a) / (r / 400.0)).ceil().max(1.0) as usize;
+            let m = ((b - a) / (r / DISC_GRID)).ceil().max(1.0) as usize;
             let dx = (b - a) / m as f64;
             let (mut kb, mut vb) = (0, f64::NEG_INFINITY);
             for k in 0..=m {
@@ -220,7 +226,8 @@ impl Prepared {
             let g = 0.5 * (5f64.sqrt() - 1.0);
             let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
             let (mut fc, mut fd) = (value(c), value(d));
-            for _ in 0..60 {
+            // 40 steps shrink the bracket (two grid steps) by 0.618^40 = 4e-9.
+            for _ in 0..40 {
                 if fc > fd {
                     (hi, d, fd) = (d, c, fc);
                     c = hi - g * (hi - lo);

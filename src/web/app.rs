@@ -16,7 +16,7 @@ use super::dom::{self, by_id, set_hidden, set_input, set_text};
 use super::state::{Design, TireFilter, STORAGE_KEY};
 use crate::chart::{self, Figure, History, PlotFrame, ProfileOverlays, SideGeometry, SweepLine};
 use crate::metrics::comfort::{comfort, ComfortReaction, ComfortReport};
-use crate::metrics::{speed_grid, Evaluator, SpeedSweep};
+use crate::metrics::{speed_grid, CrossingReport, Evaluator, SpeedSweep};
 use crate::model::{Range, Vehicle};
 use crate::profile::envelope::envelope_with_step;
 use crate::profile::gauge::{self, GaugeReadings, LengthUnit};
@@ -36,9 +36,8 @@ const NAMES: [&str; 2] = ["car", "truck"];
 /// Grid step of an enveloped road, m: coarser than the core's 2 mm default so that the
 /// general engine's sweeps stay interactive (the filters' sizes are 0.12–0.5 m).
 const ENVELOPE_STEP_M: f64 = 0.01;
-/// Coarsest sweep step used when a figure or an option needs a simulated crossing per speed
-/// (km/h): while dragging, and otherwise.
-const COARSE_DRAG_KMH: f64 = 10.0;
+/// Sweep step when a figure or an option needs a simulated crossing per speed (km/h); such a
+/// sweep is filled in over frames (see [`Progress`]).
 const COARSE_MTVV_KMH: f64 = 5.0;
 const COARSE_ENVELOPED_KMH: f64 = 2.0;
 
@@ -71,6 +70,12 @@ struct App {
     mtvv: Option<[Vec<f64>; 2]>,
     /// How the sweep grid was coarsened (shown on the chart), empty when it was not.
     grid_note: String,
+    /// The sweep being filled in over frames, for the options that simulate a crossing per
+    /// speed (tire enveloping, MTVV); None otherwise.
+    progress: Option<Progress>,
+    /// When this frame's evaluation began (dom::now_ms): a sweep in progress stops
+    /// [`PROGRESS_BUDGET_MS`] after it.
+    work_t0: f64,
     /// Unilateral flights of the watched crossings.
     flights: Option<[Flights; 2]>,
     /// ISO 2631 comfort of the watched crossings.
@@ -78,8 +83,6 @@ struct App {
     /// The comfort table's cells as last put into the page (row-major, car then truck); empty
     /// until the table is built.
     comfort_cells: Vec<String>,
-    /// A slider is being dragged (input events before its change event).
-    slider_drag: bool,
     gauge: Option<GaugeFit>,
     profile_frame: Option<PlotFrame>,
     dragging: bool,
@@ -613,6 +616,100 @@ fn comfort_table_html() -> String {
     html
 }
 
+/// Evaluation time a frame gives a sweep in progress, ms, from the start of the frame's
+/// evaluation (an enveloped road's filter counts): with the rest of the frame's work (the
+/// numbers, the redrawn charts, the browser's commit, about 6 ms) it stays within a 60 Hz
+/// frame.
+const PROGRESS_BUDGET_MS: f64 = 7.0;
+
+/// A sweep filled in over frames: the speeds of its grid in coarse-to-fine order (the ends,
+/// then every 2^k-th speed for k falling), so that the curve has its shape after a few frames
+/// and its detail later; the reports (and MTVV values) done so far.
+struct Progress {
+    speeds: Vec<f64>,
+    /// The grid's step, km/h (for the chart's note).
+    step: f64,
+    order: Vec<usize>,
+    /// How many of `order` are done.
+    next: usize,
+    mtvv: bool,
+    want: Want,
+    reports: [Vec<Option<CrossingReport>>; 2],
+    mtvv_values: [Vec<Option<f64>>; 2],
+    /// The lift-off speeds have been refined by bisection (after every speed is done).
+    liftoff_done: bool,
+}
+
+impl Progress {
+    fn new(speeds: Vec<f64>, step: f64, mtvv: bool, want: Want) -> Progress {
+        let n = speeds.len();
+        Progress {
+            order: coarse_to_fine(n),
+            speeds,
+            step,
+            next: 0,
+            mtvv,
+            want,
+            reports: [vec![None; n], vec![None; n]],
+            mtvv_values: [vec![None; n], vec![None; n]],
+            liftoff_done: false,
+        }
+    }
+
+    fn complete(&self) -> bool {
+        self.next >= self.order.len() && self.liftoff_done
+    }
+
+    /// The speeds done so far (for both vehicles) of vehicle `k`, in speed order.
+    fn sweep(&self, k: usize) -> SpeedSweep {
+        let (speeds_kmh, reports) = self
+            .speeds
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| self.reports[1][i].is_some())
+            .filter_map(|(i, &v)| self.reports[k][i].clone().map(|r| (v, r)))
+            .unzip();
+        SpeedSweep {
+            speeds_kmh,
+            reports,
+        }
+    }
+
+    /// The MTVV values of vehicle `k` at the speeds of [`Progress::sweep`].
+    fn mtvv_of(&self, k: usize) -> Vec<f64> {
+        (0..self.speeds.len())
+            .filter(|&i| self.reports[1][i].is_some())
+            .filter_map(|i| self.mtvv_values[k][i])
+            .collect()
+    }
+}
+
+/// 0..n in coarse-to-fine order: 0 and n − 1, then the multiples of each power of two from the
+/// largest below n down to 1, each index once.
+fn coarse_to_fine(n: usize) -> Vec<usize> {
+    let mut order = Vec::with_capacity(n);
+    let mut taken = vec![false; n];
+    let mut take = |i: usize, order: &mut Vec<usize>| {
+        if i < n && !taken[i] {
+            taken[i] = true;
+            order.push(i);
+        }
+    };
+    if n == 0 {
+        return order;
+    }
+    take(0, &mut order);
+    take(n - 1, &mut order);
+    let mut step = n.next_power_of_two();
+    while step >= 1 {
+        for i in (0..n).step_by(step) {
+            take(i, &mut order);
+        }
+        step /= 2;
+    }
+    order
+}
+
 fn request_frame() {
     FRAME_CB.with(|c| {
         if let (Some(cb), Some(w)) = (c.borrow().as_ref(), dom::window()) {
@@ -850,10 +947,11 @@ impl App {
             roads: [None, None],
             mtvv: None,
             grid_note: String::new(),
+            progress: None,
+            work_t0: 0.0,
             flights: None,
             comforts: None,
             comfort_cells: Vec::new(),
-            slider_drag: false,
             gauge: None,
             profile_frame: None,
             dragging: false,
@@ -951,6 +1049,22 @@ impl App {
                 self.computed_since_frame = true;
                 self.schedule();
             }
+        } else if busy && self.progress.as_ref().is_some_and(|p| !p.complete()) {
+            // This frame has had its compute (an input's, with a first part of the sweep).
+            self.schedule();
+        } else if self.progress.as_ref().is_some_and(|p| !p.complete()) {
+            let t0 = dom::now_ms();
+            self.work_t0 = t0;
+            if let Err(e) = self.advance_progress() {
+                message(&format!("Evaluation failed: {e}"));
+                self.progress = None;
+            }
+            self.stale[View::Sweep as usize] = true;
+            self.draw_near();
+            self.timed("numbers", |app| app.draw_numbers());
+            self.record("sweep refinement", dom::now_ms() - t0);
+            self.computed_since_frame = true;
+            self.schedule();
         } else if std::mem::take(&mut self.needs_crossings) {
             self.refresh_crossings();
         } else if std::mem::take(&mut self.needs_draw) {
@@ -1089,7 +1203,6 @@ impl App {
     }
 
     fn on_coeff_input(&mut self, id: &str, committed: bool) {
-        self.slider_drag = !committed && !id.ends_with("-num");
         let (is_num, base) = match id.strip_suffix("-num") {
             Some(b) => (true, b),
             None => (false, id),
@@ -1310,6 +1423,7 @@ impl App {
 
     fn compute_and_draw(&mut self) {
         let t0 = dom::now_ms();
+        self.work_t0 = t0;
         self.needs_compute = false;
         if let Err(e) = self.compute() {
             message(&format!("Evaluation failed: {e}"));
@@ -1352,82 +1466,45 @@ impl App {
         // Options that need a simulated crossing per speed get a coarser grid.
         let enveloped = s.enveloping != TireFilter::None;
         let mtvv = figure == Figure::Mtvv;
-        let dragging = self.dragging || self.slider_drag;
-        let coarse = match (mtvv, enveloped) {
-            (false, false) => None,
-            (true, _) => Some(if dragging {
-                COARSE_DRAG_KMH
-            } else {
+        let want = want_of(figure);
+        if mtvv || enveloped {
+            // A simulated crossing per speed (1-2 ms each in wasm): the sweep is filled in
+            // over frames, coarse to fine, within a budget per frame (see `Progress`).
+            let step = if mtvv {
                 COARSE_MTVV_KMH
-            }),
-            (false, true) => Some(if dragging {
-                COARSE_DRAG_KMH
             } else {
                 COARSE_ENVELOPED_KMH
-            }),
-        };
-        let step = coarse.map_or(s.speed_step_kmh, |c| c.max(s.speed_step_kmh));
-        let speeds =
-            speed_grid(s.speed_from_kmh, s.speed_to_kmh, step).map_err(|e| e.to_string())?;
-        self.grid_note = if step > s.speed_step_kmh {
-            format!(
-                "every {step} km/h{}",
-                if dragging { " while dragging" } else { "" }
-            )
+            }
+            .max(s.speed_step_kmh);
+            let speeds =
+                speed_grid(s.speed_from_kmh, s.speed_to_kmh, step).map_err(|e| e.to_string())?;
+            self.progress = Some(Progress::new(speeds, step, mtvv, want));
+            self.advance_progress()?;
         } else {
-            String::new()
-        };
-        let want = want_of(figure);
-        let mut sweeps = Vec::with_capacity(2);
-        let mut mtvvs = Vec::with_capacity(2);
-        for k in 0..2 {
-            let name = ["sweep car", "sweep truck"][k];
-            let road = self.road(k).clone();
-            let r = self.timed(name, |app| -> Result<(SpeedSweep, Vec<f64>), String> {
-                if mtvv {
-                    // One crossing per speed: its report and its comfort.
-                    let mut reports = Vec::with_capacity(speeds.len());
-                    let mut values = Vec::with_capacity(speeds.len());
-                    for &v in &speeds {
-                        let c = app.ev[k].crossing(&road, v).map_err(|e| e.to_string())?;
-                        values.push(comfort(&c).mtvv_ms2);
-                        reports.push(app.ev[k].report_of(&c));
-                    }
-                    Ok((
-                        SpeedSweep {
-                            speeds_kmh: speeds.clone(),
-                            reports,
-                        },
-                        values,
-                    ))
-                } else {
-                    Ok((sweep_with(&app.ev[k], &road, &speeds, want)?, Vec::new()))
-                }
-            })?;
-            sweeps.push(r.0);
-            mtvvs.push(r.1);
-        }
-        for (k, sweep) in sweeps.iter().enumerate() {
-            let name = ["lift-off car", "lift-off truck"][k];
-            let road = self.road(k).clone();
-            self.liftoff[k] = self
-                .timed(name, |app| {
-                    app.ev[k].liftoff_speed_from_sweep(&road, sweep, 0.05)
-                })
-                .map_err(|e| e.to_string())?;
-        }
-        let [a, b]: [SpeedSweep; 2] = sweeps
-            .try_into()
-            .map_err(|_| "two sweeps expected".to_string())?;
-        self.sweeps = Some([a, b]);
-        self.mtvv = if mtvv {
-            let [a, b]: [Vec<f64>; 2] = mtvvs
+            self.progress = None;
+            self.grid_note = String::new();
+            let speeds = self.speeds()?;
+            let mut sweeps = Vec::with_capacity(2);
+            for k in 0..2 {
+                let name = ["sweep car", "sweep truck"][k];
+                let road = self.road(k).clone();
+                sweeps.push(self.timed(name, |app| sweep_with(&app.ev[k], &road, &speeds, want))?);
+            }
+            for (k, sweep) in sweeps.iter().enumerate() {
+                let name = ["lift-off car", "lift-off truck"][k];
+                let road = self.road(k).clone();
+                self.liftoff[k] = self
+                    .timed(name, |app| {
+                        app.ev[k].liftoff_speed_from_sweep(&road, sweep, 0.05)
+                    })
+                    .map_err(|e| e.to_string())?;
+            }
+            let [a, b]: [SpeedSweep; 2] = sweeps
                 .try_into()
-                .map_err(|_| "two MTVV sweeps expected".to_string())?;
-            Some([a, b])
-        } else {
-            None
-        };
+                .map_err(|_| "two sweeps expected".to_string())?;
+            self.sweeps = Some([a, b]);
+            self.mtvv = None;
+        }
         let ref_want = if mtvv { Want::SeatAndLoads } else { want };
         if self.refs_stale || want_rank(ref_want) > want_rank(self.ref_want) {
             let t0 = dom::now_ms();
@@ -1457,6 +1534,78 @@ impl App {
             self.crossings_skipped += 1;
             Ok(())
         }
+    }
+
+    /// Computes the next speeds of the sweep in progress, car and truck, until
+    /// [`PROGRESS_BUDGET_MS`] after the frame's evaluation began (at least one crossing; an
+    /// enveloped road's filter may have used some of it), then the lift-off speeds' bisection
+    /// in a frame of its own; publishes what is done as the sweeps, the MTVV values and the
+    /// lift-off speeds (from the speeds done so far until the bisection has run).
+    fn advance_progress(&mut self) -> Result<(), String> {
+        let Some(mut p) = self.progress.take() else {
+            return Ok(());
+        };
+        let t0 = dom::now_ms();
+        if p.next < p.order.len() {
+            // A crossing is simulated only if, at the cost of the last one, it ends within the
+            // budget (the first one always). One vehicle at a time (a crossing at 5 km/h
+            // takes a few ms alone): a speed counts as done when both have it.
+            let mut last = 0.0;
+            let mut first = true;
+            while p.next < p.order.len() {
+                let t1 = dom::now_ms();
+                if !first && t1 - self.work_t0 + last > PROGRESS_BUDGET_MS {
+                    break;
+                }
+                first = false;
+                let i = p.order[p.next];
+                let v = p.speeds[i];
+                let k = usize::from(p.reports[0][i].is_some());
+                let road = self.road(k).clone();
+                let ev = &self.ev[k];
+                if p.mtvv {
+                    let c = ev.crossing(&road, v).map_err(|e| e.to_string())?;
+                    p.mtvv_values[k][i] = Some(comfort(&c).mtvv_ms2);
+                    p.reports[k][i] = Some(ev.report_of(&c));
+                } else {
+                    p.reports[k][i] = Some(
+                        ev.report_with(&road, v, p.want)
+                            .map_err(|e| e.to_string())?,
+                    );
+                }
+                if k == 1 {
+                    p.next += 1;
+                }
+                last = dom::now_ms() - t1;
+            }
+            self.record("sweep speeds", dom::now_ms() - t0);
+            for k in 0..2 {
+                self.liftoff[k] = p.sweep(k).first_liftoff_kmh();
+            }
+        } else if !p.liftoff_done {
+            for k in 0..2 {
+                let road = self.road(k).clone();
+                let sweep = p.sweep(k);
+                self.liftoff[k] = self.ev[k]
+                    .liftoff_speed_from_sweep(&road, &sweep, 0.05)
+                    .map_err(|e| e.to_string())?;
+            }
+            p.liftoff_done = true;
+            self.record("lift-off bisection", dom::now_ms() - t0);
+        }
+        self.sweeps = Some([p.sweep(0), p.sweep(1)]);
+        self.mtvv = p.mtvv.then(|| [p.mtvv_of(0), p.mtvv_of(1)]);
+        let done = p.next;
+        let all = p.order.len();
+        self.grid_note = if p.complete() {
+            format!("every {} km/h", p.step)
+        } else if done < all {
+            format!("every {} km/h, {done} of {all} speeds so far", p.step)
+        } else {
+            format!("every {} km/h, refining the lift-off speeds", p.step)
+        };
+        self.progress = Some(p);
+        Ok(())
     }
 
     /// One of the views of the watched crossings is near the viewport.
@@ -1753,8 +1902,8 @@ impl App {
                 s.speed_to_kmh,
                 s.speed_step_kmh,
                 if self.grid_note.is_empty() { String::new() } else { format!(" (this chart: {})", self.grid_note) },
-                if s.enveloping == TireFilter::None { "" } else { " Tire enveloping makes the road a sampled profile: every speed is a simulated crossing (general engine, slower), so the grid is coarsened to 2 km/h, 10 km/h while dragging; the reference humps stay point contact." },
-                if self.figure() == Figure::Mtvv { " MTVV needs a time history per speed: the grid is coarsened to 5 km/h (10 km/h while dragging), linear tires." } else { "" },
+                if s.enveloping == TireFilter::None { "" } else { " Tire enveloping makes the road a sampled profile: every speed is a simulated crossing (general engine, slower), so the grid is coarsened to 2 km/h and filled in over a few frames, coarse to fine, so that the page stays responsive; the reference humps stay point contact." },
+                if self.figure() == Figure::Mtvv { " MTVV needs a time history per speed: the grid is coarsened to 5 km/h and filled in over a few frames, coarse to fine; linear tires." } else { "" },
             ),
         );
         let v = s.crossing_kmh;
