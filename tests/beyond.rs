@@ -804,6 +804,43 @@ fn short_bump_and_ramp_corners_change_visibly() {
     }
 }
 
+/// The disc's search (samples under the disc, then golden section) against brute force: the
+/// largest h(x') + √(r² − (x' − x)²) − r over x' every 5 µm, on a smooth hump, flat-tops with
+/// kinks and a short bump, car and truck radii, within 1e-6 m (the brute force's own grid
+/// error is below 1e-8 m: the function is flat at its maximum).
+#[test]
+fn rigid_disc_matches_a_brute_force_search() {
+    for name in ["case1", "seminole", "speed-table", "short-bump"] {
+        let p = preset(name).unwrap();
+        for r in [0.3, 0.5] {
+            let env = Enveloping::RigidDisc { radius_m: r };
+            let xs: Vec<f64> = (0..=40)
+                .map(|i| -r + (p.length() + 2.0 * r) * f64::from(i) / 40.0)
+                .collect();
+            let got = envelope_at(&p, &env, &xs).unwrap();
+            for (&x, &z) in xs.iter().zip(&got) {
+                let n = (2.0 * r / 5e-6) as usize;
+                let mut best: f64 = if x < 0.0 || x > p.length() {
+                    0.0
+                } else {
+                    f64::MIN
+                };
+                for k in 0..=n {
+                    let xp = x - r + 2.0 * r * k as f64 / n as f64;
+                    if (0.0..=p.length()).contains(&xp) {
+                        let d = xp - x;
+                        best = best.max(p.height(xp) + (r * r - d * d).max(0.0).sqrt() - r);
+                    }
+                }
+                assert!(
+                    (z - best).abs() < 1e-6,
+                    "{name}, r {r}, x {x}: {z} vs brute force {best}"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn sampled_effective_profile_follows_the_filter() {
     let p = preset("short-bump").unwrap();

@@ -133,6 +133,8 @@ struct Prepared {
     length: f64,
     /// 0, L and the interior joins of a flat-top hump, ascending.
     breaks: Vec<f64>,
+    /// For the disc's search: h at j·δ for j = 0..=L/δ, and δ (m); None: evaluate as it goes.
+    grid: Option<(f64, Vec<f64>)>,
 }
 
 impl Prepared {
@@ -154,7 +156,22 @@ impl Prepared {
             sampler: profile.sampler(),
             length,
             breaks,
+            grid: None,
         }
+    }
+
+    /// Samples h once on the disc's search grid for `env` (a rigid disc; nothing otherwise):
+    /// every x then searches the samples under its disc instead of evaluating h again.
+    fn for_filter(mut self, env: &Enveloping) -> Prepared {
+        if let Enveloping::RigidDisc { radius_m } = env {
+            let delta = radius_m / DISC_GRID;
+            let n = (self.length / delta).floor() as usize;
+            let h = (0..=n)
+                .map(|j| self.sampler.height(j as f64 * delta))
+                .collect();
+            self.grid = Some((delta, h));
+        }
+        self
     }
 
     /// The smooth pieces of [lo, hi] ∩ [0, L].
@@ -209,20 +226,43 @@ impl Prepared {
         };
         for (a, b) in self.pieces(x - r, x + r) {
             best = best.max(value(a)).max(value(b));
-            let m = ((b - a) / (r / DISC_GRID)).ceil().max(1.0) as usize;
-            let dx = (b - a) / m as f64;
-            let (mut kb, mut vb) = (0, f64::NEG_INFINITY);
-            for k in 0..=m {
-                let v = value(a + k as f64 * dx);
-                if v > vb {
-                    (kb, vb) = (k, v);
+            // The best grid point of this smooth piece, and the bracket around it.
+            let (mut lo, mut hi, vb) = match &self.grid {
+                Some((delta, h)) => {
+                    // The cached samples inside the piece (and its ends).
+                    let (ja, jb) = ((a / delta).ceil() as usize, (b / delta).floor() as usize);
+                    let (mut xb, mut vb) = (a, value(a));
+                    if value(b) > vb {
+                        (xb, vb) = (b, value(b));
+                    }
+                    for (j, hj) in h.iter().enumerate().take(jb + 1).skip(ja) {
+                        let xj = j as f64 * delta;
+                        let d = xj - x;
+                        let v = hj + (r * r - d * d).max(0.0).sqrt() - r;
+                        if v > vb {
+                            (xb, vb) = (xj, v);
+                        }
+                    }
+                    ((xb - delta).max(a), (xb + delta).min(b), vb)
                 }
-            }
-            // Golden-section refinement around the best grid point of this smooth piece.
-            let (mut lo, mut hi) = (
-                a + kb.saturating_sub(1) as f64 * dx,
-                (a + (kb + 1) as f64 * dx).min(b),
-            );
+                None => {
+                    let m = ((b - a) / (r / DISC_GRID)).ceil().max(1.0) as usize;
+                    let dx = (b - a) / m as f64;
+                    let (mut kb, mut vb) = (0, f64::NEG_INFINITY);
+                    for k in 0..=m {
+                        let v = value(a + k as f64 * dx);
+                        if v > vb {
+                            (kb, vb) = (k, v);
+                        }
+                    }
+                    (
+                        a + kb.saturating_sub(1) as f64 * dx,
+                        (a + (kb + 1) as f64 * dx).min(b),
+                        vb,
+                    )
+                }
+            };
+            // Golden-section refinement around the best grid point.
             let g = 0.5 * (5f64.sqrt() - 1.0);
             let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
             let (mut fc, mut fd) = (value(c), value(d));
@@ -264,7 +304,7 @@ impl Prepared {
 pub fn envelope_at(profile: &Profile, env: &Enveloping, x: &[f64]) -> Result<Vec<f64>> {
     profile.validate()?;
     env.validate()?;
-    let p = Prepared::new(profile);
+    let p = Prepared::new(profile).for_filter(env);
     Ok(x.iter().map(|&xi| p.at(env, xi)).collect())
 }
 
@@ -296,7 +336,7 @@ pub fn envelope_with_step(
         ));
     }
     let n = n as usize;
-    let p = Prepared::new(profile);
+    let p = Prepared::new(profile).for_filter(env);
     let x_m: Vec<f64> = (0..=n).map(|j| total * j as f64 / n as f64).collect();
     let mut h_m: Vec<f64> = x_m.iter().map(|&x| p.at(env, x - lead)).collect();
     // Both ends are exactly on the flat road.
