@@ -129,7 +129,58 @@ impl Run<'_> {
         )
         .await;
         self.shot("07-optimized").await;
+        let fallback = self.optimizer_without_a_worker().await;
+        self.record(
+            "without Web Workers the optimizer runs in slices on the page and gives the \
+             worker's result",
+            fallback,
+        )
+        .await;
         self.shot("99-final").await;
+    }
+
+    /// A fresh page whose `Worker` constructor throws (a browser or policy without module
+    /// workers): Start must fall back to slices on the page's thread, say why in
+    /// `data-worker-error`, and end at the same best as the worker's run of the same settings
+    /// (the panel's settings, seed 7, survive the reload).
+    async fn optimizer_without_a_worker(&self) -> Step {
+        let with_worker = self.text("opt-best").await?;
+        self.browser.reload().await?;
+        self.settle().await?;
+        self.browser
+            .js(
+                "take module workers away",
+                "window.Worker = function () { throw new Error('no workers in this test'); };",
+                vec![],
+            )
+            .await?;
+        self.click("opt-start").await?;
+        let (engine, text) = self.wait_run_state("finished").await?;
+        let best = self.text("opt-best").await?;
+        let why = self
+            .browser
+            .js(
+                "why no worker",
+                "return document.getElementById('opt-status').dataset.workerError || '';",
+                vec![],
+            )
+            .await?;
+        say(&format!(
+            "e2e:       run without workers ({engine}, worker error {why}): {text}; {best}"
+        ));
+        let mut problems = Vec::new();
+        if engine != "page" {
+            problems.push(format!("the run says it went to {engine:?}, not the page"));
+        }
+        if why.as_str().unwrap_or_default().is_empty() {
+            problems.push("data-worker-error does not say why the worker is not used".into());
+        }
+        if best != with_worker {
+            problems.push(format!(
+                "on the page the run ends at {best:?}, in the worker at {with_worker:?}"
+            ));
+        }
+        join(problems)
     }
 
     /// Prints the outcome; a failure is kept, with a screenshot named after the check.
