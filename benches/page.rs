@@ -110,6 +110,23 @@ fn bundle_size(dist: &Path) -> Step {
     Ok(())
 }
 
+/// Calls the page's promise-returning hook `window.<call>` (`arg` is its argument): the value
+/// it resolves to, or its rejection as the error.
+async fn call_hook(browser: &Browser, call: &str, arg: Value) -> Step<Value> {
+    let script = format!(
+        "const [arg, done] = arguments;\
+         Promise.resolve(window.{call})\
+           .then(r => done({{ ok: r }}), e => done({{ error: String(e) }}));"
+    );
+    let result = browser
+        .js_async(&format!("window.{call}"), &script, vec![arg])
+        .await?;
+    match result.get("error") {
+        Some(error) => Err(format!("window.{call} failed: {error}")),
+        None => Ok(result.get("ok").cloned().unwrap_or(Value::Null)),
+    }
+}
+
 /// Opens the page and times the drag, through the page's hook when it has one.
 async fn drag(browser: &Browser) -> Step {
     browser.open().await?;
@@ -141,37 +158,12 @@ async fn drag(browser: &Browser) -> Step {
         .await?;
     if hook == json!(true) {
         println!("input -> all views repainted: window.humpBench({STEPS}) (the page's hook)");
-        let result = browser
-            .js_async(
-                "window.humpBench",
-                "const [steps, done] = arguments;\
-                 Promise.resolve(window.humpBench(steps))\
-                   .then(r => done({ ok: r }), e => done({ error: String(e) }));",
-                vec![json!(STEPS)],
-            )
-            .await?;
-        if let Some(error) = result.get("error") {
-            return Err(format!("window.humpBench failed: {error}"));
-        }
-        let result = result.get("ok").cloned().unwrap_or(Value::Null);
-        report_hook(&result);
+        report_hook(&call_hook(browser, "humpBench(arg)", json!(STEPS)).await?);
         println!(
             "input -> all views repainted, every view simulated and drawn each frame: \
              window.humpBench({STEPS}, true)"
         );
-        let result = browser
-            .js_async(
-                "window.humpBench (all views)",
-                "const [steps, done] = arguments;\
-                 Promise.resolve(window.humpBench(steps, true))\
-                   .then(r => done({ ok: r }), e => done({ error: String(e) }));",
-                vec![json!(STEPS)],
-            )
-            .await?;
-        if let Some(error) = result.get("error") {
-            return Err(format!("window.humpBench(.., true) failed: {error}"));
-        }
-        report_hook(&result.get("ok").cloned().unwrap_or(Value::Null));
+        report_hook(&call_hook(browser, "humpBench(arg, true)", json!(STEPS)).await?);
     } else {
         println!("input -> all views repainted: the page has no window.humpBench");
     }
@@ -228,20 +220,9 @@ async fn ga(browser: &Browser) -> Step {
         )
         .await?;
     if hook == json!(true) {
-        let result = browser
-            .js_async(
-                "window.humpBenchGa",
-                "const [n, done] = arguments;\
-                 Promise.resolve(window.humpBenchGa(n))\
-                   .then(r => done({ ok: r }), e => done({ error: String(e) }));",
-                vec![json!(generations)],
-            )
-            .await?;
-        if let Some(error) = result.get("error") {
-            return Err(format!("window.humpBenchGa failed: {error}"));
-        }
+        let result = call_hook(browser, "humpBenchGa(arg)", json!(generations)).await?;
         println!("  pure wasm compute on the page's thread (window.humpBenchGa):");
-        if let Some(fields) = result.get("ok").and_then(Value::as_object) {
+        if let Some(fields) = result.as_object() {
             for (key, value) in fields {
                 println!("    {key:<32} {value}");
             }

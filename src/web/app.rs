@@ -1561,17 +1561,15 @@ impl App {
                 let i = p.order[p.next];
                 let v = p.speeds[i];
                 let k = usize::from(p.reports[0][i].is_some());
-                let road = self.road(k).clone();
+                let road = self.road(k);
                 let ev = &self.ev[k];
                 if p.mtvv {
-                    let c = ev.crossing(&road, v).map_err(|e| e.to_string())?;
+                    let c = ev.crossing(road, v).map_err(|e| e.to_string())?;
                     p.mtvv_values[k][i] = Some(comfort(&c).mtvv_ms2);
                     p.reports[k][i] = Some(ev.report_of(&c));
                 } else {
-                    p.reports[k][i] = Some(
-                        ev.report_with(&road, v, p.want)
-                            .map_err(|e| e.to_string())?,
-                    );
+                    p.reports[k][i] =
+                        Some(ev.report_with(road, v, p.want).map_err(|e| e.to_string())?);
                 }
                 if k == 1 {
                     p.next += 1;

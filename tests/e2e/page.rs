@@ -157,14 +157,7 @@ impl Run<'_> {
         self.click("opt-start").await?;
         let (engine, text) = self.wait_run_state("finished").await?;
         let best = self.text("opt-best").await?;
-        let why = self
-            .browser
-            .js(
-                "why no worker",
-                "return document.getElementById('opt-status').dataset.workerError || '';",
-                vec![],
-            )
-            .await?;
+        let why = self.worker_error().await?;
         say(&format!(
             "e2e:       run without workers ({engine}, worker error {why}): {text}; {best}"
         ));
@@ -643,14 +636,7 @@ impl Run<'_> {
         ));
         let mut problems = Vec::new();
         if engine != "worker" {
-            let why = self
-                .browser
-                .js(
-                    "why no worker",
-                    "return document.getElementById('opt-status').dataset.workerError || '';",
-                    vec![],
-                )
-                .await?;
+            let why = self.worker_error().await?;
             problems.push(format!(
                 "the run went on the page's thread, not a worker ({why})"
             ));
@@ -741,6 +727,17 @@ impl Run<'_> {
             )),
         }
         join(problems)
+    }
+
+    /// Why the optimize panel does not use its worker (`#opt-status[data-worker-error]`).
+    async fn worker_error(&self) -> Step<Value> {
+        self.browser
+            .js(
+                "why no worker",
+                "return document.getElementById('opt-status').dataset.workerError || '';",
+                vec![],
+            )
+            .await
     }
 
     /// Waits until `#opt-status` starts with `state`; returns `data-engine` and the text.
