@@ -1752,6 +1752,75 @@ mod tests {
         }
     }
 
+    /// The y of the SVG text element whose content is `label`.
+    fn text_y(svg: &str, label: &str) -> Option<f64> {
+        svg.split("<text").skip(1).find_map(|part| {
+            let (tag, rest) = part.split_once('>')?;
+            let content = rest.split("</text>").next()?.trim();
+            if content != label {
+                return None;
+            }
+            tag.split(" y=\"").nth(1)?.split('"').next()?.parse().ok()
+        })
+    }
+
+    fn chart_of(series: Vec<Series>) -> XyChart {
+        XyChart {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            x_range: Some((0.0, 1.0)),
+            y_range: Some((0.0, 1.0)),
+            series,
+            markers: Vec::new(),
+            vlines: Vec::new(),
+        }
+    }
+
+    fn line(label: &str, pts: &[(f64, f64)]) -> Series {
+        Series {
+            label: label.into(),
+            x: pts.iter().map(|p| p.0).collect(),
+            y: pts.iter().map(|p| p.1).collect(),
+            color: BLUE,
+            stroke: Stroke::Solid(2),
+        }
+    }
+
+    #[test]
+    fn a_legend_takes_a_free_corner_or_goes_under_the_plot() {
+        // Data along the bottom only: the legend sits in the plot's upper left.
+        let low = chart_of(vec![line("low", &[(0.0, 0.05), (1.0, 0.05)])]);
+        let mut out = String::new();
+        let frame = {
+            let root = SVGBackend::with_string(&mut out, (600, 300)).into_drawing_area();
+            draw_xy(&root, &low).unwrap()
+        };
+        let y = text_y(&out, "low").expect("legend label drawn");
+        assert!(
+            y < f64::from(frame.py.0 + frame.py.1) / 2.0,
+            "{y} in {frame:?}"
+        );
+        // Lines along the top and the bottom, inside every corner's box: under the plot.
+        let boxed = chart_of(vec![
+            line("top", &[(0.0, 0.95), (1.0, 0.95)]),
+            line("bottom", &[(0.0, 0.05), (1.0, 0.05)]),
+        ]);
+        let mut out = String::new();
+        let frame = {
+            let root = SVGBackend::with_string(&mut out, (600, 300)).into_drawing_area();
+            draw_xy(&root, &boxed).unwrap()
+        };
+        for label in ["top", "bottom"] {
+            let y = text_y(&out, label).expect("legend label drawn");
+            assert!(
+                y > f64::from(frame.py.1),
+                "{label} at {y}, plot bottom {}",
+                frame.py.1
+            );
+        }
+    }
+
     #[test]
     fn a_long_legend_label_wraps_inside_a_narrow_chart() {
         let flat = crate::profile::preset("speed-table").unwrap();

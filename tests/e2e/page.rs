@@ -136,7 +136,90 @@ impl Run<'_> {
             fallback,
         )
         .await;
+        let views = self.views_follow_the_viewport().await;
+        self.record(
+            "a far canvas is hidden and is shown when scrolled to; an enveloped sweep fills in \
+             over frames to its whole grid",
+            views,
+        )
+        .await;
         self.shot("99-final").await;
+    }
+
+    /// At the top of the page the side view is far (visibility hidden: software compositing
+    /// would copy it every frame); scrolled to, it is shown. Then tire enveloping, whose sweep
+    /// is filled in over frames: its note ends up saying the whole 2 km/h grid is done, with
+    /// the lift-off speeds a number or `none`.
+    async fn views_follow_the_viewport(&self) -> Step {
+        let visibility =
+            "return getComputedStyle(document.getElementById('animation')).visibility;";
+        self.browser
+            .js("scroll to the top", "window.scrollTo(0, 0);", vec![])
+            .await?;
+        self.browser
+            .wait_until(
+                "the far side view to be hidden",
+                &format!(
+                    "const v = (() => {{ {visibility} }})(); return v === 'hidden' ? v : null;"
+                ),
+                vec![],
+                MAX_WAIT,
+            )
+            .await?;
+        self.browser
+            .js(
+                "scroll the side view into view",
+                "document.getElementById('animation').scrollIntoView();",
+                vec![],
+            )
+            .await?;
+        self.browser
+            .wait_until(
+                "the side view to be shown",
+                &format!(
+                    "const v = (() => {{ {visibility} }})(); return v === 'visible' ? v : null;"
+                ),
+                vec![],
+                MAX_WAIT,
+            )
+            .await?;
+        self.browser
+            .js(
+                "scroll the sweep chart into view",
+                "document.getElementById('sweep-chart').scrollIntoView({ block: 'end' });",
+                vec![],
+            )
+            .await?;
+        self.set_value("enveloping", "moving_average", &["change"])
+            .await?;
+        let note = self
+            .browser
+            .wait_until(
+                "the enveloped sweep to be complete",
+                "const t = document.getElementById('sweep-note').textContent;\
+                 return t.includes('(this chart: every 2 km/h)') ? t : null;",
+                vec![],
+                MAX_WAIT,
+            )
+            .await?;
+        let liftoff = self.liftoff().await?;
+        say(&format!(
+            "e2e:       enveloped sweep done: {:?}; lift-off {liftoff:?}",
+            note.as_str()
+                .unwrap_or_default()
+                .chars()
+                .take(60)
+                .collect::<String>()
+        ));
+        self.set_value("enveloping", "none", &["change"]).await?;
+        let ok = |s: &str| s == "none" || s.parse::<f64>().is_ok();
+        if ok(&liftoff.0) && ok(&liftoff.1) {
+            Ok(())
+        } else {
+            Err(format!(
+                "after the enveloped sweep the lift-off speeds read {liftoff:?}"
+            ))
+        }
     }
 
     /// A fresh page whose `Worker` constructor throws (a browser or policy without module
