@@ -83,6 +83,18 @@ fn main() {
             }
         },
     );
+    // What one lane's drag sweep costs, per preset: the page sweeps each lane's vehicle, and
+    // the fleet's presets differ in how long their crossing lasts (wheelbase, slow modes).
+    for name in hump::model::preset_names() {
+        let ev = Evaluator::new(&Vehicle::preset(name).expect("preset")).expect("evaluator");
+        time(
+            &format!("page drag sweep, one lane: {name}, 116 speeds, seat + tire loads"),
+            20,
+            || {
+                black_box(ev.seats_and_loads(black_box(&hump), &page).expect("eval"));
+            },
+        );
+    }
     time(
         "page sweep: car + truck, 116 speeds, every figure + gap",
         10,

@@ -12,11 +12,13 @@
 //!    that, one budget each, but never a frame that has already evaluated an input.
 //! 3. Then, one per frame: the watched crossings a view asked for when it came near, and the
 //!    near views to be drawn from the current results.
-//! 4. Last, the bottoming speeds (about a sweep's cost): only in a frame with nothing else to
+//! 4. Then the speeds a drag's thinned sweep left out ([`crate::metrics::thinned`]): in a frame
+//!    with nothing else to do, once the design has been still for [`FILL_QUIET_MS`].
+//! 5. Last, the bottoming speeds (about a sweep's cost): only in a frame with nothing else to
 //!    do, and only once the design has been still for [`BOTTOMING_QUIET_MS`]. Computed
 //!    between two input events of a drag, they delayed the next input's frame by 4–5 ms
 //!    (benches/page.rs).
-//! 5. Then the verdict panel's comfort-limited speeds and emergency delay (a bisection of
+//! 6. Then the verdict panel's comfort-limited speeds and emergency delay (a bisection of
 //!    crossings per lane, one lane per frame): under the same conditions as the bottoming
 //!    speeds ([`VERDICT_QUIET_MS`] of stillness, a frame with nothing else to do), after them.
 //!
@@ -39,6 +41,11 @@
 /// of a second is not noticed after a drag ends.
 pub const BOTTOMING_QUIET_MS: f64 = 250.0;
 
+/// How long the design must be still before a drag's thinned sweep is filled in, ms: long
+/// enough that a drag's events (a few per frame to one every few frames) do not set it off
+/// between two of them, short enough that the whole grid shows as soon as the hand rests.
+pub const FILL_QUIET_MS: f64 = 120.0;
+
 /// How long the design must be still before the verdict's comfort-limited speeds and delay
 /// are computed, ms (as the bottoming speeds: they cost about as much).
 pub const VERDICT_QUIET_MS: f64 = BOTTOMING_QUIET_MS;
@@ -54,6 +61,8 @@ pub enum Work {
     Crossings,
     /// Draw the near views from the current results.
     Draw,
+    /// Sweep the speeds a drag's thinned sweep left out, and merge them in.
+    Fill,
     /// Compute the bottoming speeds.
     Bottoming,
     /// Compute one lane's comfort-limited speed and emergency delay (the verdict panel).
@@ -68,6 +77,8 @@ pub enum Work {
 pub struct Pending {
     /// A sweep is being filled in over frames and is not complete.
     pub progress: bool,
+    /// A drag's thinned sweep has speeds left to fill in.
+    pub fill: bool,
     /// The bottoming speeds are to be computed (and no sweep in progress will give them).
     pub bottoming: bool,
     /// The verdict panel's crossing speeds are to be computed (and the panel is near).
@@ -109,6 +120,9 @@ pub struct Scheduler {
     computed_since_frame: bool,
     /// When the design last changed, ms.
     last_change_ms: f64,
+    /// The last change came from a slider's input or the profile drag (a change that goes
+    /// on), not from a control that changes once.
+    live: bool,
 }
 
 impl Default for Scheduler {
@@ -121,6 +135,7 @@ impl Default for Scheduler {
             needs_draw: false,
             computed_since_frame: false,
             last_change_ms: f64::NEG_INFINITY,
+            live: false,
         }
     }
 }
@@ -135,6 +150,7 @@ impl Scheduler {
     /// The design changed (any control): evaluate in the next frame. True: ask for a frame.
     pub fn changed(&mut self, now_ms: f64) -> bool {
         self.last_change_ms = now_ms;
+        self.live = false;
         self.needs_compute = true;
         self.request_frame()
     }
@@ -143,6 +159,7 @@ impl Scheduler {
     /// has not, else in the next frame.
     pub fn input(&mut self, now_ms: f64) -> Input {
         self.last_change_ms = now_ms;
+        self.live = true;
         if self.computed_since_frame {
             self.needs_compute = true;
             Input::Deferred {
@@ -176,6 +193,12 @@ impl Scheduler {
         self.request_frame()
     }
 
+    /// The design is being moved: the last change was a slider's input or the profile drag
+    /// (the page then thins its sweep, see [`crate::metrics::thinned`]).
+    pub fn live(&self) -> bool {
+        self.live
+    }
+
     /// An evaluation is owed (the benchmark waits on it).
     pub fn compute_owed(&self) -> bool {
         self.needs_compute
@@ -203,6 +226,8 @@ impl Scheduler {
             Work::Crossings
         } else if std::mem::take(&mut self.needs_draw) {
             Work::Draw
+        } else if pending.fill && !busy && now_ms - self.last_change_ms >= FILL_QUIET_MS {
+            Work::Fill
         } else if pending.bottoming && !busy && now_ms - self.last_change_ms >= BOTTOMING_QUIET_MS {
             Work::Bottoming
         } else if pending.verdict && !busy && now_ms - self.last_change_ms >= VERDICT_QUIET_MS {
@@ -212,7 +237,7 @@ impl Scheduler {
         };
         if matches!(
             work,
-            Work::Compute | Work::Progress | Work::Bottoming | Work::Verdict
+            Work::Compute | Work::Progress | Work::Fill | Work::Bottoming | Work::Verdict
         ) {
             self.computed_since_frame = true;
         }
@@ -221,8 +246,14 @@ impl Scheduler {
             // A deferred evaluation, a sweep, the bottoming or the verdict's speeds still to
             // come (these wait for a frame of their own).
             Work::Idle | Work::Crossings | Work::Draw => {
-                self.needs_compute || pending.progress || pending.bottoming || pending.verdict
+                self.needs_compute
+                    || pending.progress
+                    || pending.fill
+                    || pending.bottoming
+                    || pending.verdict
             }
+            // The bottoming or verdict's speeds may be next.
+            Work::Fill => pending.bottoming || pending.verdict,
             // The verdict's speeds may be next; after a lane of them, the other may be.
             Work::Bottoming | Work::Verdict => pending.verdict,
         };
@@ -244,6 +275,7 @@ mod tests {
                 progress,
                 bottoming,
                 verdict: false,
+                fill: false,
             },
         )
     }
@@ -266,6 +298,7 @@ mod tests {
                     progress: false,
                     bottoming,
                     verdict: lanes > 0,
+                    fill: false,
                 },
             );
             match f.work {
@@ -295,6 +328,7 @@ mod tests {
             progress: false,
             bottoming: false,
             verdict: lanes > 0,
+            fill: false,
         };
         assert_eq!(s.frame(3010.0, p).work, Work::Idle);
         assert_eq!(s.frame(3100.0, p).work, Work::Idle);
@@ -380,5 +414,49 @@ mod tests {
         let f = frame(&mut s, 16.0, false, false);
         assert_eq!(f.work, Work::Compute);
         assert!(f.request_frame);
+    }
+
+    #[test]
+    fn a_thinned_sweep_is_filled_in_once_the_drag_rests_before_bottoming() {
+        let mut s = Scheduler::default();
+        s.computed();
+        let pending = |fill, bottoming| Pending {
+            progress: false,
+            fill,
+            bottoming,
+            verdict: false,
+        };
+        // A drag: live, and nothing is filled in while its events come one per frame.
+        for i in 0..10 {
+            let t = 1000.0 + 16.7 * f64::from(i);
+            assert!(matches!(s.input(t), Input::ComputeNow { .. }));
+            assert!(s.live());
+            let f = s.frame(t + 8.0, pending(true, true));
+            assert_eq!(f.work, Work::Idle);
+            assert!(f.request_frame, "the fill is still to come");
+        }
+        let last = 1000.0 + 16.7 * 9.0;
+        let mut t = last + 8.0;
+        let mut fill = true;
+        let mut seen = Vec::new();
+        while t < last + 1000.0 {
+            t += 16.7;
+            let f = s.frame(t, pending(fill, true));
+            if f.work == Work::Fill {
+                assert!(t - last >= FILL_QUIET_MS && t - last < FILL_QUIET_MS + 17.0, "{t}");
+                fill = false;
+                assert!(f.request_frame, "the bottoming speeds come after it");
+            }
+            if f.work != Work::Idle {
+                seen.push(f.work);
+            }
+            if f.work == Work::Bottoming {
+                break;
+            }
+        }
+        assert_eq!(seen, [Work::Fill, Work::Bottoming]);
+        // A control that changes once (a preset, a number typed) is not live.
+        assert!(s.changed(5000.0));
+        assert!(!s.live());
     }
 }

@@ -24,6 +24,7 @@ use crate::{kmh_to_ms, ms_to_kmh};
 pub mod comfort;
 pub mod export;
 pub mod progressive;
+pub mod thinned;
 pub mod travel;
 
 /// Which wheel.

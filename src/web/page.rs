@@ -21,7 +21,7 @@ use crate::design::{Design, TireFilter, STORAGE_KEY};
 use crate::metrics::comfort::{comfort, ComfortReaction, ComfortReport};
 use crate::metrics::progressive::{Lane, ProgressiveSweep, Stage, SPEED_TOL_KMH};
 use crate::metrics::travel::LinearTravel;
-use crate::metrics::{speed_grid, Evaluator, SpeedSweep};
+use crate::metrics::{speed_grid, thinned, Evaluator, SpeedSweep};
 use crate::model::{Group, Range, Vehicle};
 use crate::profile::envelope::envelope_with_step;
 use crate::profile::gauge::{self, GaugeReadings, LengthUnit};
@@ -103,6 +103,12 @@ struct Page {
     /// The sweep being filled in over frames, for the options that simulate a crossing per
     /// speed (tire enveloping, MTVV); None otherwise.
     progress: Option<ProgressiveSweep>,
+    /// The speeds a drag's thinned sweep left out, to be swept and merged in once the design
+    /// rests (see [`crate::metrics::thinned`]); None: the sweeps hold the whole grid.
+    fill: Option<Vec<f64>>,
+    /// What the last point-contact sweep cost per speed, both lanes together, ms (NaN before
+    /// the first): the drag's stride is chosen from it.
+    sweep_ms_per_speed: f64,
     /// When this frame's evaluation began (dom::now_ms): a sweep in progress stops
     /// [`PROGRESS_BUDGET_MS`] after it.
     work_t0: f64,
@@ -272,6 +278,8 @@ impl Page {
             mtvv: None,
             grid_note: String::new(),
             progress: None,
+            fill: None,
+            sweep_ms_per_speed: f64::NAN,
             work_t0: 0.0,
             flights: None,
             comforts: None,

@@ -20,6 +20,14 @@ pub(super) fn sweep_with(
 /// frame.
 pub(super) const PROGRESS_BUDGET_MS: f64 = 7.0;
 
+/// What the two lanes' point-contact sweeps may cost in a frame of a drag, ms: the grid is
+/// thinned to every 2nd to 4th speed when the whole grid would cost more (the published truck
+/// and the fire engine, about 5 ms a sweep each in wasm on the 2-core VM), and filled in once
+/// the design rests ([`crate::metrics::thinned`]). With the rest of a drag frame (drawing
+/// the profile and the sweep chart, the numbers, the browser's commit) it keeps the frame
+/// within 60 Hz.
+pub(super) const DRAG_SWEEP_BUDGET_MS: f64 = 4.0;
+
 impl Page {
     // ---------- evaluation and drawing ----------
 
@@ -88,31 +96,31 @@ impl Page {
             if travel.is_none() {
                 self.ensure_travel()?;
             }
+            self.fill = None;
             self.progress = Some(ProgressiveSweep::new(speeds, step, mtvv, travel));
             self.advance_progress()?;
         } else {
             self.progress = None;
-            self.grid_note = String::new();
-            let speeds = self.speeds()?;
-            let mut sweeps = Vec::with_capacity(2);
-            for k in 0..2 {
-                let name = ["sweep car", "sweep truck"][k];
-                let road = self.road(k).clone();
-                sweeps.push(self.timed(name, |app| sweep_with(&app.ev[k], &road, &speeds, want))?);
-            }
-            for (k, sweep) in sweeps.iter().enumerate() {
-                let name = ["lift-off car", "lift-off truck"][k];
-                let road = self.road(k).clone();
-                self.liftoff[k] = self
-                    .timed(name, |app| {
-                        app.ev[k].liftoff_speed_from_sweep(&road, sweep, 0.05)
-                    })
-                    .map_err(|e| e.to_string())?;
-            }
-            let [a, b]: [SpeedSweep; 2] = sweeps
-                .try_into()
-                .map_err(|_| "two sweeps expected".to_string())?;
-            self.sweeps = Some([a, b]);
+            let all = self.speeds()?;
+            // While the design moves, a thinned grid if the whole one would not fit the
+            // frame; the rest once it rests.
+            let stride = if self.sched.live() {
+                thinned::stride_for(all.len(), self.sweep_ms_per_speed, DRAG_SWEEP_BUDGET_MS)
+            } else {
+                1
+            };
+            let (speeds, rest) = thinned::split(&all, stride);
+            self.fill = (!rest.is_empty()).then_some(rest);
+            self.grid_note = if stride > 1 {
+                format!(
+                    "every {} km/h while the design moves",
+                    stride as f64 * s.speed_step_kmh
+                )
+            } else {
+                String::new()
+            };
+            let sweeps = self.sweep_lanes(&speeds, want, ["sweep car", "sweep truck"])?;
+            self.set_sweeps(sweeps)?;
             self.mtvv = None;
         }
         let ref_want = if mtvv { Want::SeatAndLoads } else { want };
@@ -144,6 +152,59 @@ impl Page {
             self.crossings_skipped += 1;
             Ok(())
         }
+    }
+
+    /// Both lanes' point-contact sweeps of `speeds`, each timed under its name; what they cost
+    /// per speed is kept for the drag's stride.
+    fn sweep_lanes(
+        &mut self,
+        speeds: &[f64],
+        want: Want,
+        names: [&'static str; 2],
+    ) -> Result<[SpeedSweep; 2], String> {
+        let t0 = dom::now_ms();
+        let mut sweeps = Vec::with_capacity(2);
+        for (k, name) in names.into_iter().enumerate() {
+            let road = self.road(k).clone();
+            sweeps.push(self.timed(name, |app| sweep_with(&app.ev[k], &road, speeds, want))?);
+        }
+        if !speeds.is_empty() {
+            self.sweep_ms_per_speed = (dom::now_ms() - t0) / speeds.len() as f64;
+        }
+        sweeps
+            .try_into()
+            .map_err(|_| "two sweeps expected".to_string())
+    }
+
+    /// Publishes the sweeps with their lift-off speeds (refined from the sweeps' grid).
+    fn set_sweeps(&mut self, sweeps: [SpeedSweep; 2]) -> Result<(), String> {
+        for (k, sweep) in sweeps.iter().enumerate() {
+            let name = ["lift-off car", "lift-off truck"][k];
+            let road = self.road(k).clone();
+            self.liftoff[k] = self
+                .timed(name, |app| {
+                    app.ev[k].liftoff_speed_from_sweep(&road, sweep, 0.05)
+                })
+                .map_err(|e| e.to_string())?;
+        }
+        self.sweeps = Some(sweeps);
+        Ok(())
+    }
+
+    /// Sweeps the speeds a drag's thinned sweep left out and merges them in: the sweeps, the
+    /// lift-off speeds and the chart are the whole grid's again.
+    pub(super) fn fill_sweeps(&mut self) -> Result<(), String> {
+        let Some(rest) = self.fill.take() else {
+            return Ok(());
+        };
+        let Some(thin) = self.sweeps.take() else {
+            return Ok(());
+        };
+        let want = self.figure().want();
+        let more = self.sweep_lanes(&rest, want, ["fill car", "fill truck"])?;
+        let merged = [0, 1].map(|k| thinned::merge(&thin[k], &more[k]));
+        self.grid_note = String::new();
+        self.set_sweeps(merged)
     }
 
     /// Runs the sweep in progress (see [`ProgressiveSweep`]) until [`PROGRESS_BUDGET_MS`]

@@ -167,6 +167,7 @@ impl Page {
     pub(super) fn on_frame(&mut self, ts: f64) {
         let pending = Pending {
             progress: self.progress.as_ref().is_some_and(|p| !p.complete()),
+            fill: self.fill.is_some(),
             bottoming: self.progress.is_none() && self.bottoming.iter().any(Option::is_none),
             verdict: self.verdict_pending(),
         };
@@ -187,6 +188,20 @@ impl Page {
                     self.draw_verdict_speeds();
                 }
                 self.record("sweep refinement", dom::now_ms() - t0);
+            }
+            Work::Fill => {
+                let t0 = dom::now_ms();
+                if let Err(e) = self.fill_sweeps() {
+                    message(&format!("Evaluation failed: {e}"));
+                    self.fill = None;
+                }
+                self.stale[View::Sweep as usize] = true;
+                self.draw_near();
+                self.timed("numbers", |app| app.draw_numbers());
+                if self.verdict_near {
+                    self.draw_verdict_speeds();
+                }
+                self.record("sweep fill (after a drag)", dom::now_ms() - t0);
             }
             Work::Crossings => self.refresh_crossings(),
             Work::Draw => self.draw_near(),
