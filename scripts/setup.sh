@@ -10,6 +10,7 @@
 #   chromium, chromium-driver                     from apt
 #   nodejs, npm, g++ (only if missing)            from apt (g++: libFuzzer, scripts/fuzz.sh)
 #   binaryen 132 (wasm-opt)                       from the npm registry, into HUMP_TOOLS_DIR
+#   axe-core 4.10.3 (the e2e accessibility audit) from the npm registry, into HUMP_TOOLS_DIR
 #
 # A fresh machine spends about 15 minutes here, almost all of it in `cargo install`.
 set -euo pipefail
@@ -118,6 +119,16 @@ else
     say "install: binaryen $BINARYEN_VERSION from the npm registry into $BINARYEN_DIR (found: ${installed_opt:-none})"
     mkdir -p "$BINARYEN_DIR"
     npm install --prefix "$BINARYEN_DIR" --no-audit --no-fund --no-save "binaryen@$BINARYEN_VERSION"
+fi
+
+# --- axe-core (the end-to-end accessibility audit) from the npm registry ---------------------------
+installed_axe="$(node -e "process.stdout.write(require('$AXE_DIR/node_modules/axe-core/package.json').version)" 2>/dev/null || true)"
+if [[ "$installed_axe" == "$AXE_VERSION" && -f "$HUMP_AXE_JS" ]]; then
+    say "skip: axe-core $AXE_VERSION ($AXE_DIR)"
+else
+    say "install: axe-core $AXE_VERSION from the npm registry into $AXE_DIR (found: ${installed_axe:-none})"
+    mkdir -p "$AXE_DIR"
+    npm install --prefix "$AXE_DIR" --no-audit --no-fund --no-save "axe-core@$AXE_VERSION"
 fi
 
 say "ready: $(rustc --version), wasm-bindgen $WASM_BINDGEN_VERSION, trunk $TRUNK_VERSION, $(wasm-opt --version)"

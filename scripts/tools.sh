@@ -7,4 +7,9 @@
 BINARYEN_VERSION="132.0.0"
 HUMP_TOOLS_DIR="${HUMP_TOOLS_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/hump-tools}"
 BINARYEN_DIR="$HUMP_TOOLS_DIR/binaryen-$BINARYEN_VERSION"
+# axe-core, the accessibility engine the end-to-end test runs in the page (tests/e2e/page/a11y.rs
+# names the same version).
+AXE_VERSION="4.10.3"
+AXE_DIR="$HUMP_TOOLS_DIR/axe-core-$AXE_VERSION"
+export HUMP_AXE_JS="${HUMP_AXE_JS:-$AXE_DIR/node_modules/axe-core/axe.min.js}"
 export PATH="$BINARYEN_DIR/node_modules/.bin:${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"

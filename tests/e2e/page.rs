@@ -28,6 +28,8 @@ use serde_json::{json, Value};
 use crate::say;
 use crate::support::{Browser, Step, MAX_WAIT};
 
+mod a11y;
+
 /// The range inputs of the design.
 const RANGES: [&str; 6] = ["a1", "a2", "a3", "a4", "a5", "length"];
 
@@ -170,6 +172,12 @@ impl Run<'_> {
              design, follows a coefficient, gives the comfort-limited speeds, and a reload keeps \
              the chosen rule sets",
             verdict,
+        )
+        .await;
+        let a11y = self.accessibility().await;
+        self.record(
+            "axe-core finds no serious or critical accessibility violation with every panel open",
+            a11y,
         )
         .await;
         self.shot("99-final").await;
