@@ -21,8 +21,6 @@
 //! - [`verdict`]: rules, comfort-limited speeds, emergency delay, construction tolerance and
 //!   the setting-out sheet.
 //! - `web` (wasm32 only): the browser page.
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
 
 pub mod bounds;
 pub mod chart;

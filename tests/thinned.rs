@@ -5,9 +5,9 @@
 
 use hump::metrics::thinned::{kept, merge, split, stride_for, MAX_STRIDE};
 use hump::metrics::{speed_grid, Evaluator};
-use hump::sim::closed_form::Want;
 use hump::model::Vehicle;
 use hump::profile::{preset, Profile};
+use hump::sim::closed_form::Want;
 
 fn fourier() -> Profile {
     // The paper's Case I optimum (as in the README's simulate example).
@@ -23,16 +23,25 @@ fn merged_sweep_is_the_whole_grid_sweep() {
     for name in ["car", "truck", "fire-engine"] {
         let ev = Evaluator::new(&Vehicle::preset(name).expect("preset")).expect("evaluator");
         for hump in [preset("standard").expect("preset"), fourier()] {
-            let whole = ev.sweep_with(&hump, &grid, Want::SeatAndLoads).expect("sweep");
+            let whole = ev
+                .sweep_with(&hump, &grid, Want::SeatAndLoads)
+                .expect("sweep");
             for stride in 1..=MAX_STRIDE + 1 {
                 let (a, b) = split(&grid, stride);
                 assert_eq!(a.len() + b.len(), grid.len());
                 assert_eq!(a.first(), grid.first());
-                assert_eq!(a.last(), grid.last(), "the thinned grid keeps the last speed");
+                assert_eq!(
+                    a.last(),
+                    grid.last(),
+                    "the thinned grid keeps the last speed"
+                );
                 let thin = ev.sweep_with(&hump, &a, Want::SeatAndLoads).expect("thin");
                 let rest = ev.sweep_with(&hump, &b, Want::SeatAndLoads).expect("rest");
                 let merged = merge(&thin, &rest);
-                assert_eq!(merged.speeds_kmh, whole.speeds_kmh, "{name} stride {stride}");
+                assert_eq!(
+                    merged.speeds_kmh, whole.speeds_kmh,
+                    "{name} stride {stride}"
+                );
                 for (m, w) in merged.reports.iter().zip(&whole.reports) {
                     assert_eq!(
                         format!("{m:?}"),
@@ -41,13 +50,18 @@ fn merged_sweep_is_the_whole_grid_sweep() {
                         w.speed_kmh
                     );
                 }
-                let l_whole = ev.liftoff_speed_from_sweep(&hump, &whole, 0.05).expect("lift-off");
-                let l_merged =
-                    ev.liftoff_speed_from_sweep(&hump, &merged, 0.05).expect("lift-off");
+                let l_whole = ev
+                    .liftoff_speed_from_sweep(&hump, &whole, 0.05)
+                    .expect("lift-off");
+                let l_merged = ev
+                    .liftoff_speed_from_sweep(&hump, &merged, 0.05)
+                    .expect("lift-off");
                 assert_eq!(l_whole, l_merged, "{name}, stride {stride}");
                 // The thinned grid alone brackets the same lift-off speed, within the
                 // bisection's tolerance (the drag shows it so).
-                let l_thin = ev.liftoff_speed_from_sweep(&hump, &thin, 0.05).expect("lift-off");
+                let l_thin = ev
+                    .liftoff_speed_from_sweep(&hump, &thin, 0.05)
+                    .expect("lift-off");
                 match (l_whole, l_thin) {
                     (Some(w), Some(t)) => assert!((w - t).abs() <= 0.1, "{name}: {w} vs {t}"),
                     (w, t) => assert_eq!(w, t, "{name}, stride {stride}"),
@@ -62,7 +76,10 @@ fn kept_indices_are_ascending_unique_and_end_at_the_last() {
     for n in 0..40 {
         for stride in 1..=6 {
             let k = kept(n, stride);
-            assert!(k.windows(2).all(|w| w[0] < w[1]), "n {n} stride {stride}: {k:?}");
+            assert!(
+                k.windows(2).all(|w| w[0] < w[1]),
+                "n {n} stride {stride}: {k:?}"
+            );
             if n > 0 {
                 assert_eq!(k[0], 0);
                 assert_eq!(*k.last().unwrap(), n - 1);

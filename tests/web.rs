@@ -24,10 +24,12 @@ fn standard_gravity_is_exact() {
 }
 
 fn sample_design() -> Design {
-    let mut d = Design::default();
-    d.profile = Profile::Fourier {
-        coefficients_m: vec![0.05, -0.01, 0.002],
-        length_m: 4.5,
+    let mut d = Design {
+        profile: Profile::Fourier {
+            coefficients_m: vec![0.05, -0.01, 0.002],
+            length_m: 4.5,
+        },
+        ..Design::default()
     };
     d.settings.crossing_kmh = 42.0;
     d.vehicles.0[0].vehicle = d.vehicles.0[0].vehicle.with("k_sf", 18_000.0).unwrap();

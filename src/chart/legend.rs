@@ -68,7 +68,7 @@ pub(super) fn legend_box<DB: DrawingBackend>(
     entries: &[(&str, RGBColor, Stroke)],
     font_px: u32,
 ) -> Result<LegendBox, ChartError> {
-    let style: TextStyle = (FONT, font_px).into_font().into();
+    let style: TextStyle<'_> = (FONT, font_px).into_font().into();
     let max_w =
         (area.dim_in_pixel().0 as i32 - LEGEND_INSET - LEGEND_SAMPLE - 2 * LEGEND_MARGIN - 4)
             .max(40);
@@ -194,7 +194,7 @@ pub(super) fn legend_rows<DB: DrawingBackend>(
     max_w: u32,
 ) -> Result<LegendRows, ChartError> {
     const GAP: i32 = 18;
-    let style: TextStyle = (FONT, font_px).into_font().into();
+    let style: TextStyle<'_> = (FONT, font_px).into_font().into();
     let line_h = (f64::from(font_px) * 1.35).round() as i32;
     let (mut x, mut row) = (0i32, 0i32);
     let mut at = Vec::with_capacity(entries.len());

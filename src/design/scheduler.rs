@@ -443,7 +443,10 @@ mod tests {
             t += 16.7;
             let f = s.frame(t, pending(fill, true));
             if f.work == Work::Fill {
-                assert!(t - last >= FILL_QUIET_MS && t - last < FILL_QUIET_MS + 17.0, "{t}");
+                assert!(
+                    t - last >= FILL_QUIET_MS && t - last < FILL_QUIET_MS + 17.0,
+                    "{t}"
+                );
                 fill = false;
                 assert!(f.request_frame, "the bottoming speeds come after it");
             }

@@ -746,7 +746,7 @@ impl Engine<'_> {
 
     /// Locates the interior force maxima of the engaged stops over a stretch without a switch
     /// in configuration `mask`.
-    fn stop_peaks(&mut self, mask: usize, piece: Piece) -> Result<()> {
+    fn stop_peaks(&mut self, mask: usize, piece: Piece<'_>) -> Result<()> {
         let Piece {
             t0,
             len,
@@ -1016,7 +1016,7 @@ pub fn simulate_piecewise(
     };
     let x0 = eng.x.clone();
     rec.record(0.0, &x0, base_mask, &eng)?;
-    let advance = |t0: f64, t1: f64, h_target: f64, eng: &mut Engine, rec: &mut Recorder| {
+    let advance = |t0: f64, t1: f64, h_target: f64, eng: &mut Engine<'_>, rec: &mut Recorder| {
         let len = t1 - t0;
         if len <= 1e-12 {
             return Ok(());
@@ -1095,7 +1095,7 @@ pub fn simulate_piecewise(
 
 /// The stop hits and the rider's separations from the switch log and the recorded histories.
 fn stop_report(
-    eng: &Engine,
+    eng: &Engine<'_>,
     rec: &Recorder,
     limits: &TravelLimits,
     t_end: f64,
@@ -1214,7 +1214,7 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn record(&mut self, t: f64, x: &DVector<f64>, mask: usize, eng: &Engine) -> Result<()> {
+    fn record(&mut self, t: f64, x: &DVector<f64>, mask: usize, eng: &Engine<'_>) -> Result<()> {
         let (v, n) = (self.v, eng.n);
         let (xf, xr) = (v * t, v * (t - self.tau));
         let u = [self.sampler.height(xf), self.sampler.height(xr)];
