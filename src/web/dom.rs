@@ -129,14 +129,19 @@ pub fn mark_invalid(id: &str, invalid: bool) {
 }
 
 /// Adds a listener that lives as long as the page.
-pub fn listen(target: &web_sys::EventTarget, event: &str, f: impl FnMut(web_sys::Event) + 'static) {
-    let closure = Closure::<dyn FnMut(web_sys::Event)>::new(f);
+///
+/// The handler is an `Fn`: an event dispatched from inside another handler (synchronously, as
+/// a drawing or a `dispatchEvent` can) may call it again while it runs, which a `FnMut`
+/// closure refuses with a JS exception (wasm-bindgen guards its `&mut`), dropping the event.
+/// The page's handlers hand their work to `on_app`, which queues it while the page is busy.
+pub fn listen(target: &web_sys::EventTarget, event: &str, f: impl Fn(web_sys::Event) + 'static) {
+    let closure = Closure::<dyn Fn(web_sys::Event)>::new(f);
     let _ = target.add_event_listener_with_callback(event, closure.as_ref().unchecked_ref());
     closure.forget();
 }
 
 /// Adds a listener to the element with this id (no-op if it is missing).
-pub fn listen_id(id: &str, event: &str, f: impl FnMut(web_sys::Event) + 'static) {
+pub fn listen_id(id: &str, event: &str, f: impl Fn(web_sys::Event) + 'static) {
     if let Some(e) = by_id::<web_sys::EventTarget>(id) {
         listen(&e, event, f);
     }

@@ -115,7 +115,8 @@ type FrameCallback = Closure<dyn FnMut(f64)>;
 pub struct Host {
     /// A copy of the current design (None when the page is not mounted or busy).
     pub design: fn() -> Option<crate::design::Design>,
-    /// Applies an outcome of the panel to the design; false when the page is busy.
+    /// Applies an outcome of the panel to the design (at once, or when the page's work in hand
+    /// ends); false when the page is not mounted.
     pub apply: fn(Outcome) -> bool,
 }
 
@@ -289,7 +290,7 @@ pub fn mount(host: Host) {
                         e.scroll_into_view();
                     }
                 } else {
-                    say("The page is busy; try again.");
+                    say("The page is not running (it failed to start): reload it.");
                 }
             }
             None => say("No result yet: start a run first."),
@@ -304,7 +305,7 @@ fn host_design() -> Option<crate::design::Design> {
     HOST.with(std::cell::Cell::get).and_then(|h| (h.design)())
 }
 
-/// Applies `o` to the host page's design; false when there is no host or it is busy.
+/// Applies `o` to the host page's design; false when there is no host or it is not mounted.
 fn host_apply(o: Outcome) -> bool {
     HOST.with(std::cell::Cell::get)
         .is_some_and(|h| (h.apply)(o))

@@ -2,6 +2,7 @@
 //! the design and ask for a frame, and the frame that evaluates and repaints.
 
 use std::cell::RefCell;
+use std::collections::VecDeque;
 use std::fmt::Write as _;
 
 use plotters::prelude::*;
@@ -175,12 +176,50 @@ thread_local! {
     static PERSIST_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
 }
 
-/// Runs `f` on the app if it is mounted and not busy (never re-entrant).
+/// Work handed to the app while it was busy, run in order when it is free.
+type Queued = Box<dyn FnOnce(&mut Page)>;
+
+thread_local! {
+    static QUEUED: RefCell<VecDeque<Queued>> = const { RefCell::new(VecDeque::new()) };
+}
+
+/// Runs `f` on the app if it is mounted and not busy (never re-entrant), then whatever was
+/// queued meanwhile ([`on_app`]). None: not mounted, or busy (for a query that cannot wait).
 fn with_app<R>(f: impl FnOnce(&mut Page) -> R) -> Option<R> {
     APP.with(|cell| {
         let mut guard = cell.try_borrow_mut().ok()?;
-        guard.as_mut().map(f)
+        let app = guard.as_mut()?;
+        let r = f(app);
+        run_queued(app);
+        Some(r)
     })
+}
+
+/// Runs `f` on the app now or, when an event arrives while the app is at work (an event that
+/// the app's own work dispatched, or a callback of the optimize panel during a frame), as
+/// soon as that work ends, in the order they came: a user's action is never dropped and the
+/// app is never re-entered. Nothing runs before the app is mounted.
+fn on_app(f: impl FnOnce(&mut Page) + 'static) {
+    let mut f = Some(f);
+    APP.with(|cell| {
+        if let Ok(mut guard) = cell.try_borrow_mut() {
+            if let (Some(app), Some(f)) = (guard.as_mut(), f.take()) {
+                f(app);
+                run_queued(app);
+            }
+        }
+    });
+    if let Some(f) = f {
+        // Busy: queued for the end of the work in hand (`with_app` and `on_app` run it).
+        QUEUED.with(|q| q.borrow_mut().push_back(Box::new(f)));
+    }
+}
+
+/// Runs the work queued while the app was busy, including any queued by it.
+fn run_queued(app: &mut Page) {
+    while let Some(g) = QUEUED.with(|q| q.borrow_mut().pop_front()) {
+        g(app);
+    }
 }
 
 fn message(text: &str) {
@@ -238,10 +277,14 @@ pub(crate) fn current_design() -> Option<Design> {
 
 /// Applies an outcome of the optimize panel: "use this design" puts the profile into the
 /// design and the sliders via [`Page::replace_design`]; settings are kept in the design (saved
-/// with it, nothing recomputed). False when the page is not mounted or busy.
+/// with it, nothing recomputed). Applied at once, or as soon as the page's work in hand ends
+/// ([`on_app`]); false only when the page is not mounted.
 pub(crate) fn apply_outcome(o: crate::web::optimize::Outcome) -> bool {
     use crate::web::optimize::Outcome;
-    with_app(|app| match o {
+    if APP.with(|c| c.try_borrow().is_ok_and(|a| a.is_none())) {
+        return false;
+    }
+    on_app(move |app| match o {
         Outcome::UseProfile(profile) => {
             let mut d = app.design.clone();
             d.profile = profile;
@@ -251,8 +294,8 @@ pub(crate) fn apply_outcome(o: crate::web::optimize::Outcome) -> bool {
             app.design.optimize = s;
             app.schedule_persist();
         }
-    })
-    .is_some()
+    });
+    true
 }
 
 impl Page {

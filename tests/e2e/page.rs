@@ -29,6 +29,7 @@ use crate::say;
 use crate::support::{Browser, Step, MAX_WAIT};
 
 mod a11y;
+mod reentry;
 
 /// The range inputs of the design.
 const RANGES: [&str; 6] = ["a1", "a2", "a3", "a4", "a5", "length"];
@@ -172,6 +173,13 @@ impl Run<'_> {
              design, follows a coefficient, gives the comfort-limited speeds, and a reload keeps \
              the chosen rule sets",
             verdict,
+        )
+        .await;
+        let reentry = self.reentrant_input_is_kept().await;
+        self.record(
+            "an input that arrives while the page is at work runs when that work ends (not \
+             dropped)",
+            reentry,
         )
         .await;
         let a11y = self.accessibility().await;

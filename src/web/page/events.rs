@@ -40,26 +40,26 @@ pub(super) fn wire() {
     // Sliders and number boxes of the coefficients (delegated: rows are rebuilt).
     dom::listen_id("coeffs", "input", |e| {
         let Some(id) = target_id(&e) else { return };
-        with_app(|app| app.on_coeff_input(&id, false));
+        on_app(move |app| app.on_coeff_input(&id, false));
     });
     dom::listen_id("coeffs", "change", |e| {
         let Some(id) = target_id(&e) else { return };
-        with_app(|app| app.on_coeff_input(&id, true));
+        on_app(move |app| app.on_coeff_input(&id, true));
     });
     dom::listen_id(ids::PRESET, "change", |_| {
-        with_app(|app| app.on_preset());
+        on_app(move |app| app.on_preset());
     });
     dom::listen_id("to-fourier", "click", |_| {
-        with_app(|app| app.convert_to_fourier());
+        on_app(move |app| app.convert_to_fourier());
     });
     dom::listen_id("add-term", "click", |_| {
-        with_app(|app| app.change_terms(1));
+        on_app(move |app| app.change_terms(1));
     });
     dom::listen_id("remove-term", "click", |_| {
-        with_app(|app| app.change_terms(-1));
+        on_app(move |app| app.change_terms(-1));
     });
     dom::listen_id("pin", "click", |_| {
-        with_app(|app| {
+        on_app(move |app| {
             if app.design.pinned.len() >= 4 {
                 app.design.pinned.remove(0);
             }
@@ -69,7 +69,7 @@ pub(super) fn wire() {
         });
     });
     dom::listen_id("unpin", "click", |_| {
-        with_app(|app| {
+        on_app(move |app| {
             app.design.pinned.clear();
             app.refs_stale = true;
             app.changed();
@@ -78,11 +78,11 @@ pub(super) fn wire() {
     for f in &SETTINGS {
         let id = f.id;
         dom::listen_id(id, "change", move |_| {
-            with_app(|app| app.on_settings(id));
+            on_app(move |app| app.on_settings(id));
         });
         if f.live {
             dom::listen_id(id, "input", move |_| {
-                with_app(|app| app.on_settings(id));
+                on_app(move |app| app.on_settings(id));
             });
         }
     }
@@ -96,7 +96,7 @@ pub(super) fn wire() {
                 let _ = t.set_pointer_capture(pe.pointer_id());
             }
             pe.prevent_default();
-            with_app(|app| {
+            on_app(move |app| {
                 app.dragging = true;
                 app.drag_to(&pe);
             });
@@ -105,7 +105,7 @@ pub(super) fn wire() {
             let Ok(pe) = e.dyn_into::<web_sys::PointerEvent>() else {
                 return;
             };
-            with_app(|app| {
+            on_app(move |app| {
                 if app.dragging {
                     app.drag_to(&pe);
                 }
@@ -113,7 +113,7 @@ pub(super) fn wire() {
         });
         for ev in ["pointerup", "pointercancel"] {
             dom::listen(&c, ev, |_| {
-                with_app(|app| {
+                on_app(move |app| {
                     if app.dragging {
                         app.dragging = false;
                         app.changed();
@@ -124,10 +124,10 @@ pub(super) fn wire() {
     }
     // Playback.
     dom::listen_id("play", "click", |_| {
-        with_app(|app| app.toggle_play());
+        on_app(move |app| app.toggle_play());
     });
     dom::listen_id("scrub", "input", |_| {
-        with_app(|app| {
+        on_app(move |app| {
             let f = dom::number("scrub", "time").unwrap_or(0.0) / 1000.0;
             app.playing = false;
             set_text("play", "Play");
@@ -137,67 +137,67 @@ pub(super) fn wire() {
     });
     // Gauge.
     dom::listen_id("gauge-apply", "click", |_| {
-        with_app(|app| app.on_gauge_apply());
+        on_app(move |app| app.on_gauge_apply());
     });
     dom::listen_id("gauge-use-fourier", "click", |_| {
-        with_app(|app| app.use_gauge(true));
+        on_app(move |app| app.use_gauge(true));
     });
     dom::listen_id("gauge-use-measured", "click", |_| {
-        with_app(|app| app.use_gauge(false));
+        on_app(move |app| app.use_gauge(false));
     });
     // Vehicles: the lanes' pickers (section 2) and editors (section 5).
     for k in 0..2 {
         dom::listen_id(&format!("lane{k}-preset"), "change", move |_| {
-            with_app(|app| app.on_lane_preset(k));
+            on_app(move |app| app.on_lane_preset(k));
         });
         dom::listen_id(&format!("lane{k}-restore"), "click", move |_| {
-            with_app(|app| app.restore_lane(k));
+            on_app(move |app| app.restore_lane(k));
         });
         dom::listen_id(&format!("vehicle-lane{k}"), "change", move |e| {
             let Some(id) = target_id(&e) else { return };
             if id == format!("lane{k}-upload") {
                 upload(e, move |text| {
-                    with_app(|app| app.load_vehicle(k, &text));
+                    on_app(move |app| app.load_vehicle(k, &text));
                 });
                 return;
             }
-            with_app(|app| app.on_vehicle_param(k, &id));
+            on_app(move |app| app.on_vehicle_param(k, &id));
         });
         dom::listen_id(&format!("vehicle-lane{k}"), "click", move |e| {
             let Some(id) = target_id(&e) else { return };
-            with_app(|app| app.on_vehicle_button(k, &id));
+            on_app(move |app| app.on_vehicle_button(k, &id));
         });
     }
     // The verdict panel (section 8).
     dom::listen_id("verdict-sets", "change", |e| {
         let id = target_id(&e).unwrap_or_default();
-        with_app(|app| app.on_verdict_settings(&id));
+        on_app(move |app| app.on_verdict_settings(&id));
     });
     for id in VERDICT_INPUTS {
         dom::listen_id(id, "change", move |_| {
-            with_app(|app| app.on_verdict_settings(id));
+            on_app(move |app| app.on_verdict_settings(id));
         });
     }
     dom::listen_id("verdict-csv", "click", |_| {
-        with_app(|app| match app.setout_csv() {
+        on_app(move |app| match app.setout_csv() {
             Ok(csv) => report(dom::download_text("hump-setout.csv", "text/csv", &csv)),
             Err(e) => message(&format!("No setting-out sheet: {e}")),
         });
     });
     dom::listen_id("verdict-print", "click", |_| {
-        with_app(|app| app.before_print());
+        on_app(move |app| app.before_print());
         if let Some(w) = dom::window() {
             let _ = w.print();
         }
     });
     if let Some(w) = dom::window() {
         dom::listen(&w, "beforeprint", |_| {
-            with_app(|app| app.before_print());
+            on_app(move |app| app.before_print());
         });
     }
     // Keep and share.
     dom::listen_id("export-json", "click", |_| {
-        with_app(|app| {
+        on_app(move |app| {
             report(dom::download_text(
                 "hump-design.json",
                 "application/json",
@@ -207,7 +207,7 @@ pub(super) fn wire() {
     });
     dom::listen_id("import-json", "change", |e| {
         upload(e, |text| {
-            with_app(|app| match Design::from_json(&text) {
+            on_app(move |app| match Design::from_json(&text) {
                 Ok(d) => {
                     app.replace_design(d);
                     message("Design imported.");
@@ -219,7 +219,7 @@ pub(super) fn wire() {
         });
     });
     dom::listen_id("export-sweep", "click", |_| {
-        with_app(|app| {
+        on_app(move |app| {
             report(dom::download_text(
                 "hump-sweep.csv",
                 "text/csv",
@@ -228,7 +228,7 @@ pub(super) fn wire() {
         });
     });
     dom::listen_id("export-history", "click", |_| {
-        with_app(|app| {
+        on_app(move |app| {
             app.refresh_crossings();
             report(dom::download_text(
                 "hump-crossing.csv",
@@ -246,7 +246,7 @@ pub(super) fn wire() {
         dom::listen_id(button, "click", move |_| {
             // A view far from the viewport may not show the latest results yet.
             if let Some(v) = View::of_canvas(canvas) {
-                with_app(|app| app.draw_if_stale(v));
+                on_app(move |app| app.draw_if_stale(v));
             }
             if let Some(c) = by_id::<HtmlCanvasElement>(canvas) {
                 match c.to_data_url() {
@@ -257,14 +257,14 @@ pub(super) fn wire() {
         });
     }
     dom::listen_id("reset-all", "click", |_| {
-        with_app(|app| {
+        on_app(move |app| {
             app.replace_design(Design::default());
             message("Started again from the default design.");
         });
     });
     if let Some(w) = dom::window() {
         dom::listen(&w, "resize", |_| {
-            with_app(|app| app.changed());
+            on_app(move |app| app.changed());
         });
     }
 }
