@@ -8,6 +8,8 @@
 //!
 //! Layout (dependencies point one way):
 //! - [`bounds`]: the documented range of every physical input, which every parser checks.
+//! - [`calibrate`]: fits vehicle parameters to lift-off speeds, natural frequencies and
+//!   measured crossings, with the identifiability at the optimum.
 //! - [`model`]: vehicles as bodies, connections and tires → M, C, K; presets with sources.
 //! - [`profile`]: hump shapes, gauge readings and fits.
 //! - [`sim`]: time integration (exact discretisation and a closed-form path for harmonic humps).
@@ -25,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod bounds;
+pub mod calibrate;
 pub mod chart;
 pub mod design;
 pub mod error;

@@ -10,6 +10,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+mod calibrate;
 mod fit;
 mod input;
 mod optimize;
@@ -81,7 +82,8 @@ const MAIN_EXAMPLES: &str = "Examples:
   hump check --profile standard --vehicle car --vehicle fire-engine --rules uk,nl
   hump delay --vehicle fire-engine --profile standard --approach-kmh 50 --spacing 80 --count 5
   hump tolerance --profile standard --height-tol 0.01 --length-tol 0.1 --samples 500 --seed 1
-  hump setout --profile standard --step 0.25 --csv";
+  hump setout --profile standard --step 0.25 --csv
+  hump calibrate --vehicle car --free k_sf,k_sr --liftoff case1:58 --modes 1.1";
 
 #[derive(Subcommand, Debug)]
 enum Command {
@@ -157,6 +159,10 @@ enum Command {
     /// GA against differential evolution over several seeds on the paper's three weight cases.
     #[command(after_help = "Example:\n  hump compare --output docs/optimizer-comparison.md")]
     Compare(optimize::CompareArgs),
+    /// Fit chosen vehicle parameters, within bounds, to lift-off speeds, natural frequencies
+    /// and measured crossings; the calibrated vehicle JSON and what the targets pin down.
+    #[command(after_help = calibrate::CALIBRATE_HELP)]
+    Calibrate(calibrate::CalibrateArgs),
     /// The paper's three cases with its GA settings, beside its Table 5 (markdown).
     #[command(after_help = "Example:\n  hump paper-check --output docs/paper-check.md")]
     PaperCheck(optimize::PaperCheckArgs),
@@ -215,6 +221,7 @@ fn run(cli: Cli) -> CliResult<String> {
         Command::Setout(a) => verdict::run_setout(&a),
         Command::Compare(a) => optimize::run_compare(&a),
         Command::PaperCheck(a) => optimize::run_paper_check(&a),
+        Command::Calibrate(a) => calibrate::run(&a),
     }
 }
 
