@@ -453,3 +453,52 @@ fn bad_input_is_refused_with_a_message() {
     ]);
     assert!(e.contains("as many --profile and --speed"), "{e}");
 }
+
+// ---------------------------------------------------------------- the paper's vehicles
+
+/// Lift-off speed (km/h) of a preset on a preset hump: grid 5..200 by 5, bisection to 0.01.
+fn liftoff(vehicle: &str, hump: &str) -> f64 {
+    let grid: Vec<f64> = (1..=40).map(|i| 5.0 * i as f64).collect();
+    Evaluator::new(&Vehicle::preset(vehicle).unwrap())
+        .unwrap()
+        .liftoff_speed(&hump::profile::preset(hump).unwrap(), &grid, 0.01)
+        .unwrap()
+        .unwrap_or(f64::INFINITY)
+}
+
+#[test]
+fn paper_truck_meets_table_5_within_2_kmh() {
+    for (hump, paper) in [("case1", 52.0), ("case2", 51.0), ("case3", 101.0)] {
+        let v = liftoff("paper-truck", hump);
+        assert!(
+            (v - paper).abs() <= 2.0,
+            "{hump}: {v} km/h vs the paper's {paper}"
+        );
+    }
+}
+
+#[test]
+fn paper_car_meets_case_iii_and_misses_i_and_ii_as_documented() {
+    // docs/paper-vehicles.md: Case III within 2 km/h; Cases I and II 2.9 and 2.6 km/h off (no
+    // car in the stated ranges was found meeting all three), in the paper's order (II < I < III).
+    let [v1, v2, v3] = ["case1", "case2", "case3"].map(|h| liftoff("paper-car", h));
+    assert!((v3 - 83.0).abs() <= 2.0, "case3 {v3}");
+    assert!(
+        (v1 - 55.1).abs() < 0.1 && (v2 - 53.6).abs() < 0.1,
+        "{v1} {v2}"
+    );
+    assert!(v2 < v1 && v1 < v3);
+    // Every calibrated value is inside the bounds its standing states.
+    let preset = hump::model::presets::find("paper-car").unwrap();
+    for info in preset.vehicle.parameters() {
+        let s = preset.standing(info.key);
+        assert!(!s.is_empty(), "{}", info.key);
+        if let Some(b) = s.split("bounds ").nth(1) {
+            let range = b.split_whitespace().next().unwrap();
+            let (lo, hi) = range.split_once('–').unwrap();
+            let v = preset.vehicle.get(info.key).unwrap();
+            let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
+            assert!(v >= lo && v <= hi, "{} = {v} outside {lo}–{hi}", info.key);
+        }
+    }
+}

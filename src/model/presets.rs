@@ -100,6 +100,20 @@ pub fn presets() -> Vec<VehiclePreset> {
             vehicle: Vehicle::Truck(fire_engine()),
             standing: FIRE_ENGINE_STANDING,
         },
+        VehiclePreset {
+            name: "paper-car",
+            title: "The paper's car, recovered: `car` with 14 parameters calibrated to the paper's Table 5 lift-off speeds (58 / 51 / 83 km/h; Case III met, I and II 2.9 and 2.6 km/h off, docs/paper-vehicles.md)",
+            rider: "driver",
+            vehicle: Vehicle::Car(paper_car()),
+            standing: PAPER_CAR_STANDING,
+        },
+        VehiclePreset {
+            name: "paper-truck",
+            title: "The paper's truck, recovered: `truck` with 10 parameters calibrated to the paper's Table 5 lift-off speeds (52 / 51 / 101 km/h, each met within 1.3 km/h, docs/paper-vehicles.md)",
+            rider: "driver",
+            vehicle: Vehicle::Truck(paper_truck()),
+            standing: PAPER_TRUCK_STANDING,
+        },
     ]
 }
 
@@ -757,6 +771,127 @@ const FIRE_ENGINE_STANDING: &[(&str, &str)] = &[
         "[E] 385/65 and 315/80 R22.5 at the static load",
     ),
     ("contact_length", "[E] 2√(R₀δ): 0.29 m front, 0.26 m rear"),
+];
+
+/// The `paper-car` preset: the `car` preset with the parameters of
+/// docs/paper-vehicles.md calibrated to the paper's Table 5 lift-off speeds (car 58 / 51 / 83 km/h on Cases I / II / III).
+pub(crate) fn paper_car() -> HalfCar {
+    HalfCar {
+        m_b: 615.25,
+        i_b: 714.11,
+        b1: 1.2264,
+        b2: 1.535,
+        k_sf: 49599.0,
+        c_sf: 817.85,
+        k_sr: 19104.0,
+        c_sr: 900.56,
+        m_wf: 74.773,
+        m_wr: 78.348,
+        k_tf: 230170.0,
+        c_tf: 86.892,
+        k_tr: 380450.0,
+        c_tr: 144.76,
+        ..car()
+    }
+}
+
+const PAPER_CAR_STANDING: &[(&str, &str)] = &[
+    ("m_s", "as the `car` preset"),
+    ("k_d", "as the `car` preset"),
+    ("c_d", "as the `car` preset"),
+    ("b3", "as the `car` preset"),
+    ("m_b", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 500–1500 kg; `car` has 690"),
+    ("i_b", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 600–2500 kg·m²; `car` has 1222"),
+    ("b1", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 1–1.7 m; `car` has 1.3"),
+    ("b2", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 1–1.7 m; `car` has 1.5"),
+    ("k_sf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 10000–60000 N/m; `car` has 17000"),
+    ("c_sf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 500–6000 N·s/m; `car` has 1500"),
+    ("k_sr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 10000–60000 N/m; `car` has 22000"),
+    ("c_sr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 500–6000 N·s/m; `car` has 1500"),
+    ("m_wf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 25–80 kg; `car` has 40"),
+    ("m_wr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 25–80 kg; `car` has 45"),
+    ("k_tf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 100000–400000 N/m; `car` has 200000"),
+    ("c_tf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 0–2000 N·s/m; `car` has 0"),
+    ("k_tr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 100000–400000 N/m; `car` has 200000"),
+    ("c_tr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 0–2000 N·s/m; `car` has 0"),
+    ("h_gc", "as the `car` preset"),
+    ("seat_bump", "as the `car` preset"),
+    ("seat_rebound", "as the `car` preset"),
+    ("k_stop_seat", "as the `car` preset"),
+    ("c_stop_seat", "as the `car` preset"),
+    ("front_bump", "as the `car` preset"),
+    ("front_rebound", "as the `car` preset"),
+    ("k_stop_front", "as the `car` preset"),
+    ("c_stop_front", "as the `car` preset"),
+    ("rear_bump", "as the `car` preset"),
+    ("rear_rebound", "as the `car` preset"),
+    ("k_stop_rear", "as the `car` preset"),
+    ("c_stop_rear", "as the `car` preset"),
+    ("tire_radius", "as the `car` preset"),
+    ("contact_length", "as the `car` preset"),
+];
+
+/// The `paper-truck` preset: the `truck` preset with the parameters of
+/// docs/paper-vehicles.md calibrated to the paper's Table 5 lift-off speeds (truck 52 / 51 / 101 km/h on Cases I / II / III).
+pub(crate) fn paper_truck() -> HalfTruck {
+    HalfTruck {
+        m_b: 7961.9,
+        i_b: 17863.0,
+        k_sf: 547840.0,
+        c_sf: 5010.8,
+        k_sr: 331070.0,
+        c_sr: 7058.9,
+        m_wf: 511.28,
+        m_wr: 858.29,
+        k_tf: 1081900.0,
+        k_tr: 2200400.0,
+        ..truck()
+    }
+}
+
+const PAPER_TRUCK_STANDING: &[(&str, &str)] = &[
+    ("m_s", "as the `truck` preset"),
+    ("k_d", "as the `truck` preset"),
+    ("c_d", "as the `truck` preset"),
+    ("s", "as the `truck` preset"),
+    ("m_c", "as the `truck` preset"),
+    ("i_c", "as the `truck` preset"),
+    ("k_cf", "as the `truck` preset"),
+    ("c_cf", "as the `truck` preset"),
+    ("k_cr", "as the `truck` preset"),
+    ("c_cr", "as the `truck` preset"),
+    ("c1", "as the `truck` preset"),
+    ("c2", "as the `truck` preset"),
+    ("e", "as the `truck` preset"),
+    ("m_b", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 5000–20000 kg; `truck` has 14850"),
+    ("i_b", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 15000–120000 kg·m²; `truck` has 52825"),
+    ("b1", "as the `truck` preset"),
+    ("b2", "as the `truck` preset"),
+    ("k_sf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 150000–1.5e+06 N/m; `truck` has 271100"),
+    ("c_sf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 5000–60000 N·s/m; `truck` has 38537"),
+    ("k_sr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 300000–3e+06 N/m; `truck` has 824700"),
+    ("c_sr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 5000–60000 N·s/m; `truck` has 21593"),
+    ("m_wf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 400–1100 kg; `truck` has 600"),
+    ("m_wr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 600–2000 kg; `truck` has 1450"),
+    ("k_tf", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 800000–5e+06 N/m; `truck` has 2.2e+06"),
+    ("c_tf", "as the `truck` preset"),
+    ("k_tr", "[C] calibrated to the paper's Table 5 lift-off speeds (docs/paper-vehicles.md), bounds 1.5e+06–9e+06 N/m; `truck` has 4.4e+06"),
+    ("c_tr", "as the `truck` preset"),
+    ("h_gc", "as the `truck` preset"),
+    ("seat_bump", "as the `truck` preset"),
+    ("seat_rebound", "as the `truck` preset"),
+    ("k_stop_seat", "as the `truck` preset"),
+    ("c_stop_seat", "as the `truck` preset"),
+    ("front_bump", "as the `truck` preset"),
+    ("front_rebound", "as the `truck` preset"),
+    ("k_stop_front", "as the `truck` preset"),
+    ("c_stop_front", "as the `truck` preset"),
+    ("rear_bump", "as the `truck` preset"),
+    ("rear_rebound", "as the `truck` preset"),
+    ("k_stop_rear", "as the `truck` preset"),
+    ("c_stop_rear", "as the `truck` preset"),
+    ("tire_radius", "as the `truck` preset"),
+    ("contact_length", "as the `truck` preset"),
 ];
 
 /// The names of [`presets`], in order.
