@@ -502,3 +502,30 @@ fn paper_car_meets_case_iii_and_misses_i_and_ii_as_documented() {
         }
     }
 }
+
+#[test]
+fn a_parameter_fitted_at_zero_still_gets_a_sensitivity() {
+    // The car's rear tire damping starts at 0 (its lower bound): the Jacobian steps one-sided
+    // by 1 % of the range instead of a relative step of 0, and the damping is seen.
+    let v = ok_json(&[
+        "calibrate",
+        "--vehicle",
+        "car",
+        "--free",
+        "c_tr",
+        "--bounds",
+        "c_tr:0:2000",
+        "--liftoff",
+        "standard:78.4",
+        "--population",
+        "4",
+        "--generations",
+        "0",
+        "--polish",
+        "0",
+        "--json",
+    ]);
+    let p = &array(&v, "parameters")[0];
+    assert_eq!(num(&p["fitted"]), 0.0, "{p}");
+    assert!(num(&p["sensitivity_10pct"]) > 0.0, "{p}");
+}

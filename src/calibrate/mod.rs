@@ -698,8 +698,13 @@ impl Calibration {
                 if j < np {
                     let f = &self.free[j];
                     let v = f.value(x[j]);
-                    // ±1 % in the parameter itself (may leave the box: the model still holds).
-                    let p = v * (1.0 + sign * H);
+                    // ±1 % in the parameter itself (may leave the box: the model still holds);
+                    // a parameter at 0 steps by 1 % of its bound range instead.
+                    let p = if v != 0.0 {
+                        v * (1.0 + sign * H)
+                    } else {
+                        sign * H * (f.hi - f.lo)
+                    };
                     xv[j] = f64::NAN;
                     ov.push(p); // carried at the end, see `fit_at`
                 } else {
@@ -714,10 +719,22 @@ impl Calibration {
         });
         let mut jac = DMatrix::<f64>::zeros(m, n);
         for j in 0..n {
-            let plus = results[2 * j].as_ref().map_err(Clone::clone)?;
-            let minus = results[2 * j + 1].as_ref().map_err(Clone::clone)?;
+            // Central differences; one-sided where a step leaves the parameter's physical range
+            // (a damping at 0, say).
+            let (hi, lo, step) = match (&results[2 * j], &results[2 * j + 1]) {
+                (Ok(p), Ok(q)) => (p.as_slice(), q.as_slice(), steps[j]),
+                (Ok(p), Err(_)) => (p.as_slice(), r0, steps[j] / 2.0),
+                (Err(_), Ok(q)) => (r0, q.as_slice(), steps[j] / 2.0),
+                (Err(e), Err(_)) => return Err(e.clone()),
+            };
+            if hi.len() != m || lo.len() != m {
+                return Err(Error::Numerical {
+                    what: "identifiability".into(),
+                    reason: "a perturbed point gave a different number of residuals".into(),
+                });
+            }
             for i in 0..m {
-                jac[(i, j)] = (plus[i] - minus[i]) / steps[j];
+                jac[(i, j)] = (hi[i] - lo[i]) / step;
             }
         }
         let svd = jac.clone().svd(false, true);
