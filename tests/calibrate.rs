@@ -529,3 +529,10 @@ fn a_parameter_fitted_at_zero_still_gets_a_sensitivity() {
     assert_eq!(num(&p["fitted"]), 0.0, "{p}");
     assert!(num(&p["sensitivity_10pct"]) > 0.0, "{p}");
 }
+
+#[test]
+fn the_paper_vehicles_brake_and_accelerate_as_their_classes() {
+    use hump::verdict::delay::class_of;
+    assert_eq!(class_of("paper-truck").class, class_of("truck").class);
+    assert_eq!(class_of("paper-car").class, class_of("car").class);
+}

@@ -192,7 +192,7 @@ pub fn class_of(preset_or_kind: &str) -> &'static ClassRates {
     let name = match preset_or_kind {
         "van" | "ambulance" => "van",
         "bus" | "bus-driver" => "bus",
-        "truck" | "truck-estimate" => "truck",
+        "truck" | "truck-estimate" | "paper-truck" => "truck",
         "fire-engine" => "fire-engine",
         _ => "car",
     };
