@@ -715,9 +715,17 @@ fn preset_bottoming_speeds_on_the_standard_hump() {
             show(lin)
         );
         // The lowest of the three is the first event in both (nothing switches before it on
-        // these presets), so it agrees.
+        // these presets), so it agrees. Except on `paper-car` (calibrated to lift-off speeds,
+        // docs/paper-vehicles.md): its rider leaves the seat (1.15 g at 43 km/h) before its rear
+        // axle meets the rebound stop, and the engine's rider flight moves that by 0.08 km/h.
         let low = |b: [Option<f64>; 3]| b.iter().flatten().copied().fold(f64::INFINITY, f64::min);
-        assert_eq!(low(eng), low(lin), "{name}");
+        let tol = if name == "paper-car" { 0.1 } else { 0.0 };
+        assert!(
+            low(eng) == low(lin) || (low(eng) - low(lin)).abs() <= tol,
+            "{name}: {} against {}",
+            low(eng),
+            low(lin)
+        );
     }
 }
 
