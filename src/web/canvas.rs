@@ -80,18 +80,21 @@ fn font_height<S: BackendTextStyle>(font: &str, style: &S) -> u32 {
     let measured = (|| {
         let doc = web_sys::window()?.document()?;
         let body = doc.body()?;
-        let span = doc.create_element("span").ok()?;
+        let span = doc
+            .create_element("span")
+            .ok()?
+            .dyn_into::<web_sys::HtmlElement>()
+            .ok()?;
         span.set_text_content(Some("Xg"));
-        span.set_attribute(
-            "style",
-            &format!(
+        // Through the CSSOM, not a style attribute: the page's Content-Security-Policy refuses
+        // inline style attributes (style-src 'self'), and the span would not be styled.
+        span.style()
+            .set_css_text(&format!(
                 "display: inline-block; font-family:{}; font-style:{}; font-size: {}px; position: fixed; top: 100%",
                 style.family().as_str(),
                 style.style().as_str(),
                 style.size()
-            ),
-        )
-        .ok()?;
+            ));
         body.append_child(&span).ok()?;
         let h = span.dyn_ref::<HtmlElement>().map(|e| e.offset_height());
         span.remove();

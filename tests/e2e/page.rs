@@ -29,6 +29,7 @@ use crate::say;
 use crate::support::{Browser, Step, MAX_WAIT};
 
 mod a11y;
+mod csp;
 mod reentry;
 
 /// The range inputs of the design.
@@ -180,6 +181,13 @@ impl Run<'_> {
             "an input that arrives while the page is at work runs when that work ends (not \
              dropped)",
             reentry,
+        )
+        .await;
+        let csp = self.content_security_policy().await;
+        self.record(
+            "the page runs under its Content-Security-Policy: no inline script, nothing refused \
+             over the whole run (the optimizer's worker included)",
+            csp,
         )
         .await;
         let a11y = self.accessibility().await;

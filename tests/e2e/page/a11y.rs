@@ -70,9 +70,12 @@ impl Run<'_> {
                 const done = arguments[arguments.length - 1];
                 const d = document.createElement('div');
                 d.id = 'axe-canary';
-                d.innerHTML = '<p style="color:#777;background:#888">low contrast</p>'
+                // Styled through the CSSOM: the page's policy refuses style attributes.
+                d.innerHTML = '<p>low contrast</p>'
                     + '<table><thead><tr><th></th><th>b</th></tr></thead>'
                     + '<tbody><tr><td>1</td><td>2</td></tr></tbody></table>';
+                d.firstChild.style.color = '#777';
+                d.firstChild.style.background = '#888';
                 document.body.appendChild(d);
                 window.axe.run('#axe-canary', { resultTypes: ['violations'] })
                     .then(r => { d.remove(); done(r.violations.map(v => v.id)); })
