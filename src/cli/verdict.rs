@@ -9,7 +9,7 @@ use hump::metrics::Evaluator;
 use hump::verdict::comfort_speed::{ComfortMeasure, ComfortSpeedOptions};
 use hump::verdict::rules::{self, RuleParams, RuleSet};
 use hump::verdict::tolerance::{Spread, ToleranceOptions, ToleranceRun};
-use hump::verdict::{assess, delay, setout};
+use hump::verdict::{assess, delay, geometry, setout};
 use hump::{kmh_to_ms, ms_to_kmh};
 use serde_json::json;
 
@@ -706,7 +706,9 @@ pub struct SetoutArgs {
 
 pub fn run_setout(args: &SetoutArgs) -> CliResult<String> {
     let named = input::profile(&args.profile)?;
-    let rows = setout::setout(&named.profile, args.step)
+    let g = geometry::measure(&named.profile)
+        .map_err(|e| CliError::new(format!("{}: {e}", named.label)))?;
+    let rows = setout::setout(&named.profile, &g, args.step)
         .map_err(|e| CliError::new(format!("--step {}: {e}", args.step)))?;
     if args.csv {
         return Ok(setout::to_csv(&rows));

@@ -3,8 +3,9 @@
 //! leading edge).
 //!
 //! ```
-//! use hump::{profile::preset, verdict::setout::{setout, Point}};
-//! let rows = setout(&preset("standard")?, 0.25)?;
+//! use hump::{profile::preset, verdict::{geometry::measure, setout::{setout, Point}}};
+//! let hump = preset("standard")?;
+//! let rows = setout(&hump, &measure(&hump)?, 0.25)?;
 //! assert_eq!(rows.first().map(|r| r.point), Some(Point::Edge));
 //! assert!(rows.iter().any(|r| r.point == Point::Crest && (r.height_mm - 75.0).abs() < 1e-6));
 //! # Ok::<(), hump::Error>(())
@@ -12,7 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::geometry;
+use super::geometry::Geometry;
 use crate::error::{Error, Result};
 use crate::profile::Profile;
 
@@ -57,10 +58,11 @@ pub struct SetoutRow {
 }
 
 /// The sheet: rows at 0, step, 2·step, … below L, then L, with the crest inserted in order
-/// (a step point within 1 mm of the crest becomes the crest row).
-pub fn setout(profile: &Profile, step_m: f64) -> Result<Vec<SetoutRow>> {
+/// (a step point within 1 mm of the crest becomes the crest row). `geometry` is `profile`'s
+/// ([`super::geometry::measure`]), measured once by the caller for the rules and the sheet alike.
+pub fn setout(profile: &Profile, geometry: &Geometry, step_m: f64) -> Result<Vec<SetoutRow>> {
     crate::error::positive("step", step_m)?;
-    let g = geometry::measure(profile)?;
+    let g = geometry;
     let l = g.length_m;
     if l / step_m > MAX_ROWS as f64 {
         return Err(Error::invalid(
@@ -113,6 +115,7 @@ pub fn to_csv(rows: &[SetoutRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::verdict::geometry;
     use approx::assert_relative_eq;
 
     #[test]
@@ -121,7 +124,7 @@ mod tests {
             length_m: 3.7,
             height_m: 0.075,
         };
-        let rows = setout(&p, 0.25).unwrap();
+        let rows = setout(&p, &geometry::measure(&p).unwrap(), 0.25).unwrap();
         // 0, 0.25 … 3.5 (15 points), the edge at 3.7, the crest at 1.85 inserted: 17 rows.
         assert_eq!(rows.len(), 17);
         assert_eq!(rows[0].point, Point::Edge);
@@ -152,7 +155,7 @@ mod tests {
             length_m: 4.0,
             height_m: 0.1,
         };
-        let rows = setout(&p, 0.5).unwrap();
+        let rows = setout(&p, &geometry::measure(&p).unwrap(), 0.5).unwrap();
         assert_eq!(rows.len(), 9);
         assert_eq!(rows[4].point, Point::Crest);
     }
@@ -163,7 +166,13 @@ mod tests {
             length_m: 4.0,
             height_m: 0.1,
         };
-        assert!(setout(&p, 0.0).unwrap_err().to_string().contains("step"));
-        assert!(setout(&p, 1e-6).unwrap_err().to_string().contains("rows"));
+        assert!(setout(&p, &geometry::measure(&p).unwrap(), 0.0)
+            .unwrap_err()
+            .to_string()
+            .contains("step"));
+        assert!(setout(&p, &geometry::measure(&p).unwrap(), 1e-6)
+            .unwrap_err()
+            .to_string()
+            .contains("rows"));
     }
 }

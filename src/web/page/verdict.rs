@@ -189,7 +189,8 @@ impl Page {
         self.verdict_stale = false;
         let t0 = dom::now_ms();
         let profile = &self.design.profile;
-        match dv::checks(profile, &self.design.verdict) {
+        let checks = dv::checks(profile, &self.design.verdict);
+        match &checks {
             Ok(c) => {
                 let mut rows = String::new();
                 for r in &c.rules {
@@ -284,7 +285,11 @@ impl Page {
                 );
             }
         }
-        match setout::setout(profile, setout::DEFAULT_STEP_M) {
+        // The sheet reads the geometry the rules were checked on (measured once).
+        let sheet = checks.as_ref().map_err(Clone::clone).and_then(|c| {
+            setout::setout(profile, &c.geometry, setout::DEFAULT_STEP_M).map_err(|e| e.to_string())
+        });
+        match sheet {
             Ok(rows) => {
                 let mut html = String::new();
                 for r in &rows {
@@ -306,7 +311,7 @@ impl Page {
                     "verdict-setout-body",
                     format!(
                         r#"<tr><td colspan="3">No sheet: {}</td></tr>"#,
-                        dom::escape(&e.to_string())
+                        dom::escape(&e)
                     ),
                     &mut cache,
                 );
@@ -404,7 +409,9 @@ impl Page {
 
     /// The setting-out sheet as CSV (the core's format, as `hump setout --csv`).
     pub(super) fn setout_csv(&self) -> Result<String, String> {
-        setout::setout(&self.design.profile, setout::DEFAULT_STEP_M)
+        let profile = &self.design.profile;
+        let g = crate::verdict::geometry::measure(profile).map_err(|e| format!("geometry: {e}"))?;
+        setout::setout(profile, &g, setout::DEFAULT_STEP_M)
             .map(|rows| setout::to_csv(&rows))
             .map_err(|e| e.to_string())
     }
