@@ -643,6 +643,7 @@ fn an_old_design_without_the_verdict_settings_still_loads() {
     assert_eq!(back.verdict.comfort_limit_g, 0.5);
     assert_eq!(back.verdict.approach_kmh, 50.0);
     assert_eq!(back.settings.crossing_kmh, 41.0);
+    assert_eq!(back.verdict.tolerance.samples, 500);
     // Some fields only: the rest are the defaults; the chosen sets survive the link.
     v["verdict"] = serde_json::json!({ "rule_sets": ["uk", "nl-30"], "count": 4 });
     let back = Design::from_json(&v.to_string()).unwrap();
@@ -663,6 +664,22 @@ fn an_old_design_without_the_verdict_settings_still_loads() {
             "comfort threshold",
         ),
         ("count", serde_json::json!(0), "number of humps"),
+        (
+            "comfort_limit_mtvv_ms2",
+            serde_json::json!(0),
+            "MTVV comfort threshold",
+        ),
+        (
+            "comfort_measure",
+            serde_json::json!("dk"),
+            "unknown variant `dk`",
+        ),
+        ("tolerance", serde_json::json!({ "samples": 0 }), "samples"),
+        (
+            "tolerance",
+            serde_json::json!({ "seed": -1 }),
+            "verdict.tolerance.seed",
+        ),
         ("speling", serde_json::json!(1), "unknown field `speling`"),
     ] {
         let mut bad = serde_json::to_value(Design::default()).unwrap();

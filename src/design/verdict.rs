@@ -18,12 +18,18 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::Vehicles;
 use crate::metrics::Evaluator;
 use crate::profile::Profile;
-use crate::verdict::comfort_speed::{comfort_speed, ComfortSpeedOptions, DEFAULT_PEAK_SEAT_G};
+use crate::verdict::comfort_speed::{
+    comfort_speed, ComfortMeasure, ComfortSpeedOptions, DEFAULT_MTVV_MS2, DEFAULT_PEAK_SEAT_G,
+};
 use crate::verdict::delay::{self, DelayInput, DelayReport};
 use crate::verdict::geometry::{measure, Geometry};
-use crate::verdict::rules::{self, RuleParams, RuleResult};
+use crate::verdict::rules::{self, RuleParams, RuleResult, RuleSet};
+use crate::verdict::tolerance::{
+    ToleranceOptions, ToleranceReport, ToleranceRun, ToleranceSample, MAX_SAMPLES,
+};
 
 /// The presets the panel gives an emergency delay for.
 pub const EMERGENCY_PRESETS: [&str; 2] = ["ambulance", "fire-engine"];
@@ -37,25 +43,97 @@ pub const MAX_COUNT: usize = 1000;
 pub struct VerdictSettings {
     /// Rule-set ids checked ([`set_choices`]; default `["uk"]`).
     pub rule_sets: Vec<String>,
-    /// Threshold of the comfort-limited speed: peak seat acceleration, g (default
+    /// The comfort measure of the comfort-limited speed (default the peak seat acceleration;
+    /// or the ISO 2631-1 MTVV, as `hump check --comfort-measure`).
+    pub comfort_measure: ComfortMeasure,
+    /// Threshold on the peak seat acceleration, g, in (0, 10] (default
     /// [`DEFAULT_PEAK_SEAT_G`], the verdict's sourced default).
     pub comfort_limit_g: f64,
+    /// Threshold on the MTVV, m/s², in (0, 50] (default [`DEFAULT_MTVV_MS2`]). Each measure
+    /// keeps its own threshold, so switching back and forth loses neither.
+    pub comfort_limit_mtvv_ms2: f64,
     /// Approach speed of the emergency delay, km/h (default 50).
     pub approach_kmh: f64,
     /// Distance between successive humps' leading edges, m (None: one hump).
     pub spacing_m: Option<f64>,
     /// Number of humps at that spacing (default 1).
     pub count: usize,
+    /// The construction tolerance run's settings.
+    pub tolerance: ToleranceSettings,
+}
+
+/// The construction tolerance run's settings (user units: mm, m), as `hump tolerance`'s flags.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ToleranceSettings {
+    /// Crest height tolerance ±, mm, in [0, 100] (default 10).
+    pub height_tol_mm: f64,
+    /// Length tolerance ±, m, in [0, 10] (default 0.1).
+    pub length_tol_m: f64,
+    /// Built humps drawn, 1 to [`MAX_SAMPLES`] (default 500).
+    pub samples: usize,
+    /// Seed of the draws, 0 to 2⁵³ (a number box holds no more exactly; default 1).
+    pub seed: u64,
+}
+
+impl Default for ToleranceSettings {
+    fn default() -> Self {
+        let d = ToleranceOptions::default();
+        ToleranceSettings {
+            height_tol_mm: 1000.0 * d.height_tol_m,
+            length_tol_m: d.length_tol_m,
+            samples: d.samples,
+            seed: d.seed,
+        }
+    }
+}
+
+/// Largest seed the page takes (2⁵³: the largest integer a JS number holds exactly).
+pub const MAX_SEED: u64 = 1 << 53;
+
+impl ToleranceSettings {
+    /// Checks every setting; the message names it (the tolerances against the hump's own
+    /// height and length are checked when a run starts, [`ToleranceStepper::new`]).
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.height_tol_mm.is_finite() && (0.0..=100.0).contains(&self.height_tol_mm)) {
+            return Err(format!(
+                "height tolerance must be a number in [0, 100] mm (got {})",
+                self.height_tol_mm
+            ));
+        }
+        if !(self.length_tol_m.is_finite() && (0.0..=10.0).contains(&self.length_tol_m)) {
+            return Err(format!(
+                "length tolerance must be a number in [0, 10] m (got {})",
+                self.length_tol_m
+            ));
+        }
+        if !(1..=MAX_SAMPLES).contains(&self.samples) {
+            return Err(format!(
+                "samples must be a whole number from 1 to {MAX_SAMPLES} (got {})",
+                self.samples
+            ));
+        }
+        if self.seed > MAX_SEED {
+            return Err(format!(
+                "seed must be a whole number from 0 to {MAX_SEED} (got {})",
+                self.seed
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for VerdictSettings {
     fn default() -> Self {
         VerdictSettings {
             rule_sets: vec!["uk".into()],
+            comfort_measure: ComfortMeasure::PeakSeat,
             comfort_limit_g: DEFAULT_PEAK_SEAT_G,
+            comfort_limit_mtvv_ms2: DEFAULT_MTVV_MS2,
             approach_kmh: 50.0,
             spacing_m: None,
             count: 1,
+            tolerance: ToleranceSettings::default(),
         }
     }
 }
@@ -91,6 +169,15 @@ impl VerdictSettings {
                 self.comfort_limit_g
             ));
         }
+        if !(self.comfort_limit_mtvv_ms2.is_finite()
+            && self.comfort_limit_mtvv_ms2 > 0.0
+            && self.comfort_limit_mtvv_ms2 <= 50.0)
+        {
+            return Err(format!(
+                "MTVV comfort threshold must be a number in (0, 50] m/s² (got {})",
+                self.comfort_limit_mtvv_ms2
+            ));
+        }
         if !(self.approach_kmh.is_finite() && self.approach_kmh > 0.0 && self.approach_kmh <= 200.0)
         {
             return Err(format!(
@@ -111,14 +198,25 @@ impl VerdictSettings {
                 self.count
             ));
         }
-        Ok(())
+        self.tolerance.validate()
     }
 
-    /// The comfort-limited speed's options: peak seat acceleration within the threshold.
+    /// The comfort-limited speed's options: the chosen measure within its threshold.
     pub fn comfort_options(&self) -> ComfortSpeedOptions {
         ComfortSpeedOptions {
-            threshold_ms2: self.comfort_limit_g * crate::G,
-            ..ComfortSpeedOptions::default()
+            threshold_ms2: match self.comfort_measure {
+                ComfortMeasure::PeakSeat => self.comfort_limit_g * crate::G,
+                ComfortMeasure::Mtvv => self.comfort_limit_mtvv_ms2,
+            },
+            ..ComfortSpeedOptions::for_measure(self.comfort_measure)
+        }
+    }
+
+    /// The threshold as the page shows it: the number, its unit and the measure's words.
+    pub fn comfort_threshold(&self) -> (f64, &'static str, &'static str) {
+        match self.comfort_measure {
+            ComfortMeasure::PeakSeat => (self.comfort_limit_g, "g", "peak seat acceleration"),
+            ComfortMeasure::Mtvv => (self.comfort_limit_mtvv_ms2, "m/s²", "ISO 2631-1 MTVV"),
         }
     }
 }
@@ -231,6 +329,189 @@ pub fn lane_verdict(
     Ok(LaneVerdict { comfort_kmh, delay })
 }
 
+/// Everything a construction tolerance run depends on, taken from the design when it starts
+/// (the page's worker gets it; the page keeps it to tell when a result no longer matches).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ToleranceJob {
+    /// The designed hump (as drawn: the Monte Carlo varies it, tire enveloping aside).
+    pub profile: Profile,
+    /// The two lanes' vehicles.
+    pub vehicles: Vehicles,
+    /// The rule sets whose pass rates are counted.
+    pub rule_sets: Vec<String>,
+    /// The comfort-limited speed's measure and threshold.
+    pub comfort: ComfortSpeedOptions,
+    /// The run's settings.
+    pub tolerance: ToleranceSettings,
+}
+
+impl ToleranceJob {
+    /// The job of the design's current state.
+    pub fn of(profile: &Profile, vehicles: &Vehicles, settings: &VerdictSettings) -> ToleranceJob {
+        ToleranceJob {
+            profile: profile.clone(),
+            vehicles: vehicles.clone(),
+            rule_sets: settings.rule_sets.clone(),
+            comfort: settings.comfort_options(),
+            tolerance: settings.tolerance.clone(),
+        }
+    }
+
+    /// What differs between this job and `now` (empty: the same), in words for the page.
+    pub fn changes(&self, now: &ToleranceJob) -> Vec<&'static str> {
+        let mut c = Vec::new();
+        if self.profile != now.profile {
+            c.push("the hump");
+        }
+        if self.vehicles != now.vehicles {
+            c.push("the vehicles");
+        }
+        if self.rule_sets != now.rule_sets {
+            c.push("the rule sets");
+        }
+        if self.comfort != now.comfort {
+            c.push("the comfort measure or threshold");
+        }
+        if self.tolerance != now.tolerance {
+            c.push("the tolerance settings");
+        }
+        c
+    }
+
+    /// The core's options: as `hump tolerance` with these flags (the comfort-limited speed
+    /// bisected to 0.1 km/h, the smooth error the core's default).
+    pub fn options(&self) -> ToleranceOptions {
+        let t = &self.tolerance;
+        ToleranceOptions {
+            height_tol_m: t.height_tol_mm / 1000.0,
+            length_tol_m: t.length_tol_m,
+            samples: t.samples,
+            seed: t.seed,
+            comfort: ComfortSpeedOptions {
+                tol_kmh: 0.1,
+                ..self.comfort.clone()
+            },
+            ..ToleranceOptions::default()
+        }
+    }
+}
+
+/// A construction tolerance run stepped in time slices (the page's worker runs one slice,
+/// then hears its messages): owns what [`ToleranceRun`] borrows and the samples done so far.
+///
+/// ```
+/// use hump::design::{verdict::{ToleranceJob, ToleranceStepper, VerdictSettings}, Vehicles};
+/// let mut s = VerdictSettings::default();
+/// s.tolerance.samples = 4;
+/// let job = ToleranceJob::of(&hump::profile::preset("case1")?, &Vehicles::default(), &s);
+/// let mut run = ToleranceStepper::new(&job).unwrap();
+/// let mut clock = 0.0;
+/// while !run.finished() {
+///     run.step(50.0, &mut || { clock += 1.0; clock }).unwrap();
+/// }
+/// assert_eq!(run.report().unwrap().samples, 4);
+/// # Ok::<(), hump::Error>(())
+/// ```
+pub struct ToleranceStepper {
+    profile: Profile,
+    evaluators: Vec<Evaluator>,
+    sets: Vec<RuleSet>,
+    options: ToleranceOptions,
+    done: Vec<ToleranceSample>,
+}
+
+impl ToleranceStepper {
+    /// Builds the vehicles and the rule sets and checks the run (a tolerance as large as the
+    /// hump's height or length is refused here, with a message naming it).
+    pub fn new(job: &ToleranceJob) -> Result<ToleranceStepper, String> {
+        job.tolerance.validate()?;
+        let evaluators = job
+            .vehicles
+            .0
+            .iter()
+            .map(|lane| {
+                Evaluator::new(&lane.vehicle)
+                    .map(|e| e.named(lane.label()))
+                    .map_err(|e| format!("{}: {e}", lane.label()))
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let sets = if job.rule_sets.is_empty() {
+            Vec::new()
+        } else {
+            rules::select(&job.rule_sets.join(","), &RuleParams::default())
+                .map_err(|e| e.to_string())?
+        };
+        let options = job.options();
+        ToleranceRun::new(&job.profile, &evaluators, &sets, options.clone())
+            .map_err(|e| e.to_string())?;
+        Ok(ToleranceStepper {
+            profile: job.profile.clone(),
+            evaluators,
+            sets,
+            options,
+            done: Vec::new(),
+        })
+    }
+
+    fn run(&self) -> Result<ToleranceRun<'_>, String> {
+        ToleranceRun::new(
+            &self.profile,
+            &self.evaluators,
+            &self.sets,
+            self.options.clone(),
+        )
+        .map_err(|e| e.to_string())
+    }
+
+    /// Samples drawn so far.
+    pub fn done(&self) -> usize {
+        self.done.len()
+    }
+
+    /// Samples of the whole run.
+    pub fn total(&self) -> usize {
+        self.options.samples
+    }
+
+    /// Whether every sample is drawn.
+    pub fn finished(&self) -> bool {
+        self.done() >= self.total()
+    }
+
+    /// Draws samples, one at a time, until `budget_ms` have gone by on `now` (at least one;
+    /// none once finished).
+    pub fn step(&mut self, budget_ms: f64, now: &mut dyn FnMut() -> f64) -> Result<(), String> {
+        if self.finished() {
+            return Ok(());
+        }
+        let run = self.run()?;
+        let t0 = now();
+        let mut drawn = Vec::new();
+        let mut i = self.done.len();
+        while i < self.options.samples {
+            drawn.extend(
+                run.samples(i..i + 1)
+                    .map_err(|e| format!("sample {}: {e}", i + 1))?,
+            );
+            i += 1;
+            if now() - t0 >= budget_ms {
+                break;
+            }
+        }
+        drop(run);
+        self.done.extend(drawn);
+        Ok(())
+    }
+
+    /// The spread of the samples drawn so far (None before the first).
+    pub fn report(&self) -> Option<ToleranceReport> {
+        if self.done.is_empty() {
+            return None;
+        }
+        self.run().ok().map(|r| r.summarize(&self.done))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -268,10 +549,118 @@ mod tests {
         bad(|s| s.rule_sets = vec!["xx".into()], "unknown rule set `xx`");
         bad(|s| s.rule_sets = vec!["dk".into()], "unknown rule set `dk`");
         bad(|s| s.comfort_limit_g = f64::NAN, "comfort threshold");
+        bad(|s| s.comfort_limit_mtvv_ms2 = 0.0, "MTVV comfort threshold");
         bad(|s| s.approach_kmh = 0.0, "approach speed");
         bad(|s| s.spacing_m = Some(-1.0), "spacing");
         bad(|s| s.count = 0, "number of humps");
         assert!(set_choices().iter().any(|(id, _)| id == "nl-30"));
+    }
+
+    #[test]
+    fn a_stepped_tolerance_run_is_the_cores_run_and_names_what_changed() {
+        let hump = preset("case1").unwrap();
+        let mut s = VerdictSettings::default();
+        s.tolerance.samples = 7;
+        s.tolerance.seed = 3;
+        let vehicles = Vehicles::default();
+        let job = ToleranceJob::of(&hump, &vehicles, &s);
+        let mut run = ToleranceStepper::new(&job).unwrap();
+        assert_eq!((run.done(), run.total()), (0, 7));
+        assert!(run.report().is_none());
+        // A clock that moves 10 ms per call, read at the start and after each sample: a 25 ms
+        // budget is spent after the third (at 40 ms, 30 after the start).
+        let mut t = 0.0;
+        let mut clock = || {
+            t += 10.0;
+            t
+        };
+        run.step(25.0, &mut clock).unwrap();
+        assert_eq!(run.done(), 3);
+        while !run.finished() {
+            run.step(25.0, &mut clock).unwrap();
+        }
+        assert_eq!(run.done(), 7);
+        let stepped = run.report().unwrap();
+        // The same as the core's run on all threads at once.
+        let evals: Vec<Evaluator> = vehicles
+            .0
+            .iter()
+            .map(|l| Evaluator::new(&l.vehicle).unwrap().named(l.label()))
+            .collect();
+        let sets = rules::select("uk", &RuleParams::default()).unwrap();
+        let whole = ToleranceRun::new(&hump, &evals, &sets, job.options())
+            .unwrap()
+            .run(2)
+            .unwrap();
+        assert_eq!(stepped, whole);
+        assert_eq!(stepped.vehicles, vec!["car", "truck"]);
+        assert_eq!(stepped.pass_rate.len(), 4);
+        // What changed is named.
+        assert!(job.changes(&job).is_empty());
+        let mut other = s.clone();
+        other.tolerance.seed = 4;
+        other.comfort_measure = ComfortMeasure::Mtvv;
+        let taller = Profile::Sinusoidal {
+            length_m: 3.7,
+            height_m: 0.1,
+        };
+        assert_eq!(
+            job.changes(&ToleranceJob::of(&taller, &vehicles, &other)),
+            vec![
+                "the hump",
+                "the comfort measure or threshold",
+                "the tolerance settings"
+            ]
+        );
+        // A tolerance as large as the hump is refused, naming it.
+        let mut big = s.clone();
+        big.tolerance.height_tol_mm = 99.0;
+        let e = ToleranceStepper::new(&ToleranceJob::of(&hump, &vehicles, &big))
+            .err()
+            .unwrap();
+        assert!(e.contains("height tolerance"), "{e}");
+    }
+
+    #[test]
+    fn tolerance_settings_defaults_and_bad_values() {
+        let d = ToleranceSettings::default();
+        assert_eq!(
+            (d.height_tol_mm, d.length_tol_m, d.samples, d.seed),
+            (10.0, 0.1, 500, 1)
+        );
+        let bad = |f: fn(&mut ToleranceSettings), says: &str| {
+            let mut s = VerdictSettings::default();
+            f(&mut s.tolerance);
+            let e = s.validate().unwrap_err();
+            assert!(e.contains(says), "{e}");
+        };
+        bad(|t| t.height_tol_mm = -1.0, "height tolerance");
+        bad(|t| t.length_tol_m = f64::NAN, "length tolerance");
+        bad(|t| t.samples = 0, "samples");
+        bad(|t| t.seed = MAX_SEED + 1, "seed");
+    }
+
+    #[test]
+    fn the_mtvv_measure_has_its_own_threshold_and_gives_the_cores_speed() {
+        let d = VerdictSettings::default();
+        assert_eq!(d.comfort_measure, ComfortMeasure::PeakSeat);
+        assert_eq!(d.comfort_limit_mtvv_ms2, DEFAULT_MTVV_MS2);
+        assert_eq!(d.comfort_options(), ComfortSpeedOptions::default());
+        assert_eq!(d.comfort_threshold(), (0.5, "g", "peak seat acceleration"));
+        let m = VerdictSettings {
+            comfort_measure: ComfortMeasure::Mtvv,
+            comfort_limit_mtvv_ms2: 1.6,
+            ..d
+        };
+        let o = m.comfort_options();
+        assert_eq!(o.measure, ComfortMeasure::Mtvv);
+        assert_eq!(o.threshold_ms2, 1.6);
+        assert_eq!(o.grid_kmh, ComfortSpeedOptions::default().grid_kmh);
+        assert_eq!(m.comfort_threshold().1, "m/s²");
+        let hump = preset("standard").unwrap();
+        let car = Evaluator::new(&Vehicle::preset("car").unwrap()).unwrap();
+        let v = lane_verdict(&car, "car", &hump, &m).unwrap();
+        assert_eq!(v.comfort_kmh, comfort_speed(&car, &hump, &o).unwrap());
     }
 
     #[test]

@@ -19,6 +19,18 @@
 //!                                  ◀───  Snapshot { epoch, runner }   status Stopped
 //! ```
 //!
+//! The verdict panel's construction tolerance run goes to a worker of its own (the same
+//! module again), so an optimizer run and a tolerance run never wait on each other:
+//!
+//! ```text
+//! Tolerance { epoch, job }         ───▶  checks the job, draws samples in slices of SLICE_MS
+//!                                  ◀───  ToleranceProgress { epoch, done, total } every SNAPSHOT_MS
+//!                                  ◀───  ToleranceDone { epoch, report }   (or ToleranceFailed)
+//! StopTolerance { epoch }          ───▶  drops the run after the slice it is in
+//! ```
+//!
+//! YieldToInput pauses it as it pauses an optimizer run.
+//!
 //! A run is the panel's [`SliceRunner`], state and all, so a snapshot is a complete run: the
 //! page shows it, "use this design" reads its best, and Resume posts it back as the next `Run`
 //! (with a new epoch; snapshots of an older epoch are ignored). Between slices the worker
@@ -41,10 +53,12 @@ use web_sys::{
     WorkerOptions, WorkerType,
 };
 
+use crate::design::verdict::{ToleranceJob, ToleranceStepper};
 use crate::design::Vehicles;
 use crate::metrics::Evaluator;
 use crate::optim::objective::HumpProblem;
 use crate::optim::slices::{RunStatus, SliceRunner};
+use crate::verdict::tolerance::ToleranceReport;
 
 /// Time the worker computes before it yields to its event loop (to hear Stop or a pause), ms
 /// (at least one generation).
@@ -73,6 +87,18 @@ pub enum ToWorker {
         /// The run to stop.
         epoch: u32,
     },
+    /// Start the construction tolerance run `job` (replaces any the worker has).
+    Tolerance {
+        /// Tag of this run, echoed in its messages.
+        epoch: u32,
+        /// What the run depends on.
+        job: Box<ToleranceJob>,
+    },
+    /// Drop tolerance run `epoch` after the current slice (nothing more is posted for it).
+    StopTolerance {
+        /// The run to drop.
+        epoch: u32,
+    },
     /// The user is dragging or typing: compute nothing for `ms` from now.
     YieldToInput {
         /// How long, ms.
@@ -93,6 +119,29 @@ pub enum FromWorker {
     },
     /// Run `epoch` could not start (its vehicles or settings were refused).
     Refused {
+        /// The run's tag.
+        epoch: u32,
+        /// Why.
+        message: String,
+    },
+    /// Tolerance run `epoch` has drawn `done` of `total` samples.
+    ToleranceProgress {
+        /// The run's tag.
+        epoch: u32,
+        /// Samples drawn.
+        done: usize,
+        /// Samples of the run.
+        total: usize,
+    },
+    /// Tolerance run `epoch` is finished: its spread.
+    ToleranceDone {
+        /// The run's tag.
+        epoch: u32,
+        /// The spread of all its samples.
+        report: Box<ToleranceReport>,
+    },
+    /// Tolerance run `epoch` was refused or failed (why; nothing more comes for it).
+    ToleranceFailed {
         /// The run's tag.
         epoch: u32,
         /// Why.
@@ -126,8 +175,16 @@ struct WorkerRun {
 /// The worker's timer callback.
 type TimerCallback = Closure<dyn FnMut()>;
 
+struct WorkerTolerance {
+    epoch: u32,
+    stepper: ToleranceStepper,
+    /// `now_ms()` of the last progress posted.
+    posted_ms: f64,
+}
+
 thread_local! {
     static RUN: RefCell<Option<WorkerRun>> = const { RefCell::new(None) };
+    static TOLERANCE: RefCell<Option<WorkerTolerance>> = const { RefCell::new(None) };
     /// The channel whose port 2 pings port 1 to run the next slice.
     static TICK: RefCell<Option<MessageChannel>> = const { RefCell::new(None) };
     /// Until when (`now_ms()`) the worker computes nothing: the user is busy.
@@ -231,6 +288,33 @@ fn on_request(request: ToWorker) {
                 });
             }
         }),
+        ToWorker::Tolerance { epoch, job } => match ToleranceStepper::new(&job) {
+            Ok(stepper) => {
+                post(&FromWorker::ToleranceProgress {
+                    epoch,
+                    done: 0,
+                    total: stepper.total(),
+                });
+                TOLERANCE.with(|t| {
+                    *t.borrow_mut() = Some(WorkerTolerance {
+                        epoch,
+                        stepper,
+                        posted_ms: now_ms(),
+                    })
+                });
+                ping();
+            }
+            Err(message) => {
+                TOLERANCE.with(|t| *t.borrow_mut() = None);
+                post(&FromWorker::ToleranceFailed { epoch, message });
+            }
+        },
+        ToWorker::StopTolerance { epoch } => TOLERANCE.with(|t| {
+            let mut t = t.borrow_mut();
+            if t.as_ref().is_some_and(|run| run.epoch == epoch) {
+                *t = None;
+            }
+        }),
         ToWorker::YieldToInput { ms } => {
             PAUSED_UNTIL.with(|p| p.set(p.get().max(now_ms() + ms.clamp(0.0, 1000.0))));
         }
@@ -258,11 +342,59 @@ fn wake_after(ms: f64) {
     });
 }
 
-/// One slice of the run (unless the user is busy), a snapshot when one is due, and the next
-/// slice queued while the run goes on.
+/// One slice of the tolerance run (unless the user is busy), progress when due, the report at
+/// the end; whether it goes on.
+fn tolerance_slice(paused: bool) -> bool {
+    TOLERANCE.with(|t| {
+        let mut guard = t.borrow_mut();
+        let Some(run) = guard.as_mut() else {
+            return false;
+        };
+        if paused {
+            return true;
+        }
+        if let Err(message) = run.stepper.step(SLICE_MS, &mut now_ms) {
+            post(&FromWorker::ToleranceFailed {
+                epoch: run.epoch,
+                message,
+            });
+            *guard = None;
+            return false;
+        }
+        let now = now_ms();
+        let finished = run.stepper.finished();
+        if finished || now - run.posted_ms >= SNAPSHOT_MS {
+            run.posted_ms = now;
+            post(&FromWorker::ToleranceProgress {
+                epoch: run.epoch,
+                done: run.stepper.done(),
+                total: run.stepper.total(),
+            });
+        }
+        if !finished {
+            return true;
+        }
+        match run.stepper.report() {
+            Some(report) => post(&FromWorker::ToleranceDone {
+                epoch: run.epoch,
+                report: Box::new(report),
+            }),
+            None => post(&FromWorker::ToleranceFailed {
+                epoch: run.epoch,
+                message: "the run drew no sample".into(),
+            }),
+        }
+        *guard = None;
+        false
+    })
+}
+
+/// One slice of each run (unless the user is busy), a snapshot when one is due, and the next
+/// slice queued while a run goes on.
 fn chunk() {
     let paused_for = PAUSED_UNTIL.with(std::cell::Cell::get) - now_ms();
-    let more = RUN.with(|r| {
+    let tolerance = tolerance_slice(paused_for > 0.0);
+    let run = RUN.with(|r| {
         let mut guard = r.borrow_mut();
         let Some(run) = guard.as_mut() else {
             return false;
@@ -285,7 +417,7 @@ fn chunk() {
         }
         running
     });
-    if !more {
+    if !(run || tolerance) {
         return;
     }
     if paused_for > 0.0 {
@@ -318,6 +450,15 @@ impl WorkerLink {
     /// Starts the worker. `on_message` hears its messages; `on_error` hears that it died
     /// (failed to load, or panicked), with a description.
     pub fn spawn(
+        on_message: impl FnMut(FromWorker) + 'static,
+        on_error: impl FnMut(String) + 'static,
+    ) -> Result<WorkerLink, JsValue> {
+        Self::spawn_named("hump optimizer", on_message, on_error)
+    }
+
+    /// [`WorkerLink::spawn`] with the worker's `name` (as the browser's tools list it).
+    pub fn spawn_named(
+        name: &str,
         mut on_message: impl FnMut(FromWorker) + 'static,
         mut on_error: impl FnMut(String) + 'static,
     ) -> Result<WorkerLink, JsValue> {
@@ -336,7 +477,7 @@ impl WorkerLink {
         let url = Url::create_object_url_with_blob(&blob)?;
         let worker_options = WorkerOptions::new();
         worker_options.set_type(WorkerType::Module);
-        worker_options.set_name("hump optimizer");
+        worker_options.set_name(name);
         let worker = Worker::new_with_options(&url, &worker_options);
         // The worker has fetched its script once it runs; the URL may go at once.
         let _ = Url::revoke_object_url(&url);
@@ -345,7 +486,7 @@ impl WorkerLink {
             match from_js::<FromWorker>(e.data()) {
                 Ok(m) => on_message(m),
                 Err(e) => web_sys::console::warn_1(&JsValue::from_str(&format!(
-                    "optimizer worker: unreadable message: {e}"
+                    "worker: unreadable message: {e}"
                 ))),
             }
         });
