@@ -158,6 +158,8 @@ struct Page {
     verdict_lanes: [Option<Result<crate::design::verdict::LaneVerdict, String>>; 2],
     /// The panel's tables as last put into the page (rules, geometry, sheet).
     verdict_html: [String; 3],
+    /// The panel's construction tolerance run (in a worker of its own).
+    tolerance: TolerancePanel,
 }
 
 /// A persistent JS callback.
@@ -212,6 +214,7 @@ pub fn mount() -> Result<(), JsValue> {
     build_static_controls();
     build_verdict_controls();
     wire();
+    wire_tolerance();
     observe_canvas_sizes()?;
     observe_views()?;
     with_app(|app| {
@@ -303,6 +306,7 @@ impl Page {
             verdict_stale: true,
             verdict_lanes: [None, None],
             verdict_html: Default::default(),
+            tolerance: TolerancePanel::default(),
         })
     }
 
