@@ -172,6 +172,13 @@ impl Run<'_> {
             verdict,
         )
         .await;
+        let tolerance = self.verdict_tolerance().await;
+        self.record(
+            "the construction tolerance runs in its worker with progress, is cancelled by an \
+             edit, gives P5/P50/P95 and pass rates, and is marked stale after an edit",
+            tolerance,
+        )
+        .await;
         self.shot("99-final").await;
     }
 
@@ -399,6 +406,100 @@ impl Run<'_> {
         if let Err(e) = narrow.await {
             problems.push(e);
         }
+        join(problems)
+    }
+
+    /// Section 8's construction tolerance: a long run shows its progress (samples counted in
+    /// the status and the bar) and an edit of the hump cancels it, naming what changed; a short
+    /// run gives the spread table (P5/P50/P95 in km/h or "over 150 km/h") and a pass rate per
+    /// UK rule; an edit then marks that result stale, naming the hump. Screenshots of both.
+    async fn verdict_tolerance(&self) -> Step {
+        self.click("reset-all").await?;
+        self.settle().await?;
+        self.browser
+            .js(
+                "scroll to the tolerance",
+                "document.getElementById('verdict-tolerance').scrollIntoView();",
+                vec![],
+            )
+            .await?;
+        let mut problems = Vec::new();
+        self.set_value("verdict-tol-samples", "5000", &["change"])
+            .await?;
+        self.click("verdict-tol-run").await?;
+        let progress = self
+            .browser
+            .wait_until(
+                "the tolerance run's progress",
+                "const s = document.getElementById('verdict-tol-status').textContent;\
+                 const m = /Running in a worker: ([0-9]+) of 5000 built humps/.exec(s);\
+                 const bar = +document.getElementById('verdict-tol-progress').getAttribute('value');\
+                 const stop = !document.getElementById('verdict-tol-stop').disabled;\
+                 return m && +m[1] > 0 && bar === +m[1] && stop ? s : null;",
+                vec![],
+                MAX_WAIT,
+            )
+            .await?;
+        say(&format!("e2e:       tolerance progress: {progress}"));
+        self.shot("14-tolerance-running").await;
+        self.set_value("a1", "7.5", &["input", "change"]).await?;
+        match self
+            .browser
+            .wait_until(
+                "the run to be cancelled by the edit",
+                "const s = document.getElementById('verdict-tol-status').textContent;\
+                 return /^Cancelled: the hump changed after [0-9]+ of 5000 samples/.test(s)\
+                   && document.getElementById('verdict-tol-stop').disabled ? s : null;",
+                vec![],
+                Duration::from_secs(10),
+            )
+            .await
+        {
+            Ok(v) => say(&format!("e2e:       {v}")),
+            Err(e) => problems.push(e),
+        }
+        self.set_value("verdict-tol-samples", "60", &["change"])
+            .await?;
+        self.click("verdict-tol-run").await?;
+        let result = self
+            .browser
+            .wait_until(
+                "the tolerance result",
+                "const box = document.getElementById('verdict-tol-result');\
+                 if (box.hidden || box.dataset.stale !== 'false') return null;\
+                 const rows = [...document.querySelectorAll('#verdict-tol-body tr')]\
+                   .map(r => [...r.cells].map(c => c.textContent.trim()));\
+                 const speed = s => /^[0-9.]+ km\\/h$/.test(s) || s === 'over 150 km/h';\
+                 const speeds = rows.filter(r => /speed/.test(r[0]));\
+                 const rates = [...document.querySelectorAll('#verdict-tol-rules-body tr[data-rule]')]\
+                   .map(r => [r.dataset.rule, r.cells[1].textContent.trim()]);\
+                 const ok = speeds.length === 4 && speeds.every(r => r.slice(1).every(speed))\
+                   && rates.length === 4 && rates.every(r => r[0].startsWith('uk.') && /^[0-9.]+ %$/.test(r[1]))\
+                   && /^60 built humps, seed 1/.test(document.getElementById('verdict-tol-status').textContent);\
+                 return ok ? [rows, rates] : null;",
+                vec![],
+                MAX_WAIT,
+            )
+            .await?;
+        say(&format!("e2e:       tolerance result: {result}"));
+        self.shot("15-tolerance-result").await;
+        self.set_value("a1", "8", &["input", "change"]).await?;
+        match self
+            .browser
+            .wait_until(
+                "the result to be marked stale",
+                "const s = document.getElementById('verdict-tol-status').textContent;\
+                 const box = document.getElementById('verdict-tol-result');\
+                 return box.dataset.stale === 'true' && / Stale: the hump changed/.test(s) ? s : null;",
+                vec![],
+                Duration::from_secs(10),
+            )
+            .await
+        {
+            Ok(v) => say(&format!("e2e:       {v}")),
+            Err(e) => problems.push(e),
+        }
+        self.shot("16-tolerance-stale").await;
         join(problems)
     }
 
