@@ -1,0 +1,88 @@
+"""Looks at the built page (dist/) in headless Chromium through chromedriver, with no
+dependency beyond Python's standard library (a minimal W3C WebDriver client):
+
+    python3 scripts/page-look.py print OUT.pdf [--tolerance]
+        prints the page as the browser's print does (A4, 1 cm margins, the print stylesheet)
+        once the verdict's speeds are in; --tolerance first runs a 100-sample tolerance run.
+        Look at it with `pdftoppm -png -r 60 OUT.pdf page` (poppler-utils) and an image viewer.
+    WHERE=ID STEPS=N python3 scripts/page-look.py bench
+        scrolls #ID into view (default the sweep chart; `verdict` for the verdict panel) and
+        runs window.humpBench(N, false) (default 60 steps); prints its JSON.
+
+DIST (default dist) is served on a free port; chromedriver (/usr/bin/chromedriver) runs in its
+own process group, which is ended however the script ends."""
+import base64, json, os, signal, subprocess, sys, time, urllib.request, socket, functools, http.server, threading
+
+def free_port():
+    s = socket.socket(); s.bind(("127.0.0.1", 0)); p = s.getsockname()[1]; s.close(); return p
+
+def serve(root):
+    port = free_port()
+    h = functools.partial(http.server.SimpleHTTPRequestHandler, directory=root)
+    class Q(h.func):
+        def log_message(self, *a): pass
+    srv = http.server.ThreadingHTTPServer(("127.0.0.1", port), functools.partial(Q, directory=root))
+    threading.Thread(target=srv.serve_forever, daemon=True).start()
+    return srv, port
+
+def req(base, method, path, body=None, timeout=120):
+    data = json.dumps(body).encode() if body is not None else None
+    r = urllib.request.Request(base + path, data=data, method=method, headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(r, timeout=timeout) as f:
+        return json.loads(f.read())["value"]
+
+def main():
+    mode = sys.argv[1]
+    srv, port = serve(os.environ.get("DIST", "dist"))
+    dport = free_port()
+    drv = subprocess.Popen(["/usr/bin/chromedriver", f"--port={dport}"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        base = f"http://127.0.0.1:{dport}"
+        for _ in range(50):
+            try:
+                urllib.request.urlopen(base + "/status", timeout=1); break
+            except Exception:
+                time.sleep(0.2)
+        caps = {"capabilities": {"alwaysMatch": {"browserName": "chrome", "goog:chromeOptions": {
+            "args": ["--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1280,1000", "--disable-dev-shm-usage"]}}}}
+        sid = req(base, "POST", "/session", caps)["sessionId"]
+        s = f"/session/{sid}"
+        def js(script, args=None):
+            return req(base, "POST", s + "/execute/sync", {"script": script, "args": args or []})
+        def jsa(script, args=None, timeout=300):
+            req(base, "POST", s + "/timeouts", {"script": timeout * 1000})
+            return req(base, "POST", s + "/execute/async", {"script": script, "args": args or []}, timeout=timeout + 10)
+        def wait(script, t=60):
+            end = time.time() + t
+            while time.time() < end:
+                v = js(script)
+                if v: return v
+                time.sleep(0.25)
+            raise SystemExit(f"timed out: {script}")
+        req(base, "POST", s + "/url", {"url": f"http://127.0.0.1:{port}/"})
+        wait("return document.getElementById('verdict-rules-body') && document.querySelectorAll('#verdict-rules-body tr').length > 0 ? 1 : null")
+        if mode == "print":
+            js("document.getElementById('verdict').scrollIntoView();")
+            wait("const t = document.getElementById('verdict-comfort-car').textContent; return t !== '…' ? t : null;")
+            if "--tolerance" in sys.argv:
+                js("const e = document.getElementById('verdict-tol-samples'); e.value = '100'; e.dispatchEvent(new Event('change', {bubbles: true})); document.getElementById('verdict-tol-run').click();")
+                print(wait("const b = document.getElementById('verdict-tol-result'); return b.hidden ? null : document.getElementById('verdict-tol-status').textContent;", 120))
+            js("window.dispatchEvent(new Event('beforeprint'));")
+            time.sleep(1)
+            pdf = req(base, "POST", s + "/print", {"background": True, "page": {"width": 21.0, "height": 29.7}, "margin": {"top": 1, "bottom": 1, "left": 1, "right": 1}})
+            open(sys.argv[2], "wb").write(base64.b64decode(pdf))
+            print("wrote", sys.argv[2])
+        elif mode == "bench":
+            steps = int(os.environ.get("STEPS", "60"))
+            where = os.environ.get("WHERE", "sweep")
+            js("document.getElementById(arguments[0]).scrollIntoView();", [{"sweep": "sweep-chart"}.get(where, where)])
+            time.sleep(2)
+            near = js("const r = document.getElementById('verdict').getBoundingClientRect(); return [Math.round(r.top), Math.round(r.bottom), innerHeight];")
+            r = jsa("const done = arguments[arguments.length - 1]; window.humpBench(%d, false).then(r => done(JSON.stringify(r)), e => done('error ' + e));" % steps)
+            print(json.dumps({"where": where, "verdict_rect": near, "result": json.loads(r) if not r.startswith("error") else r}))
+        req(base, "DELETE", s)
+    finally:
+        os.killpg(drv.pid, signal.SIGTERM)
+        srv.shutdown()
+
+main()
