@@ -472,9 +472,10 @@ impl Run<'_> {
                  const speed = s => /^[0-9.]+ km\\/h$/.test(s) || s === 'over 150 km/h';\
                  const speeds = rows.filter(r => /speed/.test(r[0]));\
                  const rates = [...document.querySelectorAll('#verdict-tol-rules-body tr[data-rule]')]\
-                   .map(r => [r.dataset.rule, r.cells[1].textContent.trim()]);\
+                   .map(r => [r.dataset.rule, r.cells[r.cells.length - 1].textContent.trim(),\
+                     r.cells[1].textContent.trim()]);\
                  const ok = speeds.length === 4 && speeds.every(r => r.slice(1).every(speed))\
-                   && rates.length === 4 && rates.every(r => r[0].startsWith('uk.') && /^[0-9.]+ %$/.test(r[1]))\
+                   && rates.length === 4 && rates.every(r => r[0].startsWith('uk.') && /^[0-9.]+ %$/.test(r[1]) && r[2].length > 0)\
                    && /^60 built humps, seed 1/.test(document.getElementById('verdict-tol-status').textContent);\
                  return ok ? [rows, rates] : null;",
                 vec![],

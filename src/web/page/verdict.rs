@@ -819,6 +819,11 @@ impl Page {
         if let Some(e) = by_id::<Element>("verdict-tol-result") {
             let _ = e.set_attribute("data-stale", if stale { "true" } else { "false" });
         }
+        // Printed only with a result or a note (not "Not run yet.").
+        if let Some(e) = by_id::<Element>("verdict-tol") {
+            let shown = running || t.result.is_some() || t.note.is_some();
+            let _ = e.set_attribute("data-shown", if shown { "true" } else { "false" });
+        }
         let mut status = if let Some(job) = &t.running {
             let (done, total) = t.progress;
             format!(
@@ -913,17 +918,32 @@ impl Page {
         let mut cache = std::mem::take(&mut self.tolerance.html[0]);
         set_html("verdict-tol-body", rows, &mut cache);
         self.tolerance.html[0] = cache;
+        // Each rule in words, as in the rules' table (the report names it `set.id`).
+        let texts: Vec<(String, String)> =
+            crate::verdict::rules::select(&job.rule_sets.join(","), &Default::default())
+                .map(|sets| {
+                    sets.iter()
+                        .flat_map(|s| &s.rules)
+                        .map(|r| (format!("{}.{}", r.set, r.id), r.text.clone()))
+                        .collect()
+                })
+                .unwrap_or_default();
         let mut rules = String::new();
         for (id, rate) in &r.pass_rate {
+            let text = texts
+                .iter()
+                .find(|(k, _)| k == id)
+                .map_or(String::new(), |(_, t)| t.clone());
             let _ = write!(
                 rules,
-                r#"<tr data-rule="{id}"><th scope="row">{id}</th><td class="num">{} %</td></tr>"#,
+                r#"<tr data-rule="{id}"><td>{id}</td><th scope="row">{text}</th><td class="num">{} %</td></tr>"#,
                 fmt_num(100.0 * rate, 1),
-                id = dom::escape(id)
+                id = dom::escape(id),
+                text = dom::escape(&text)
             );
         }
         if r.pass_rate.is_empty() {
-            rules.push_str(r#"<tr><td colspan="2">No rule set was chosen for this run.</td></tr>"#);
+            rules.push_str(r#"<tr><td colspan="3">No rule set was chosen for this run.</td></tr>"#);
         }
         let mut cache = std::mem::take(&mut self.tolerance.html[1]);
         set_html("verdict-tol-rules-body", rules, &mut cache);
