@@ -160,6 +160,8 @@ struct Page {
     verdict_html: [String; 3],
     /// The panel's construction tolerance run (in a worker of its own).
     tolerance: TolerancePanel,
+    /// `now_ms()` of the last design change (the panel's tables wait for stillness).
+    verdict_changed_ms: f64,
 }
 
 /// A persistent JS callback.
@@ -307,6 +309,7 @@ impl Page {
             verdict_lanes: [None, None],
             verdict_html: Default::default(),
             tolerance: TolerancePanel::default(),
+            verdict_changed_ms: f64::NEG_INFINITY,
         })
     }
 

@@ -138,7 +138,7 @@ impl Page {
 
     /// Draws the stale views that are near the viewport, counts the others as skipped.
     pub(super) fn draw_near(&mut self) {
-        if self.verdict_stale && (self.verdict_near || self.bench_all_views) {
+        if self.verdict_draw_due() {
             self.draw_verdict();
         }
         let mut errors = Vec::new();

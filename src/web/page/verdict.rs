@@ -7,6 +7,7 @@
 use super::super::optimize::YIELD_TO_INPUT_MS;
 use super::super::worker::{FromWorker, ToWorker, WorkerLink};
 use super::*;
+use crate::design::scheduler::VERDICT_QUIET_MS;
 use crate::design::verdict::{self as dv, ToleranceJob, ToleranceSettings, VerdictSettings};
 use crate::verdict::comfort_speed::ComfortMeasure;
 use crate::verdict::rules::Bound;
@@ -203,7 +204,22 @@ impl Page {
     pub(super) fn verdict_changed(&mut self) {
         self.verdict_lanes = [None, None];
         self.verdict_stale = true;
+        self.verdict_changed_ms = dom::now_ms();
         self.tolerance_sync();
+    }
+
+    /// Whether the panel's tables are to be drawn now: stale and near, and the design still
+    /// for [`VERDICT_QUIET_MS`] (or every view drawn each frame, the benchmark's `allViews`).
+    /// During a drag the rewritten tables cost the frame their style, layout and paint (about
+    /// 10 ms more per frame with the panel on screen, measured with `humpBench`), so they follow
+    /// once the drag pauses, with the crossing speeds (`compute_verdict_lane` draws them).
+    /// Once both lanes' speeds are in, nothing more will come for this design, so the tables
+    /// are drawn then whatever the clock says (the lanes follow the scheduler's own stillness,
+    /// which starts at the input, a little before this page's `verdict_changed_ms`).
+    pub(super) fn verdict_draw_due(&self) -> bool {
+        let still = dom::now_ms() - self.verdict_changed_ms >= VERDICT_QUIET_MS
+            || self.verdict_lanes.iter().all(Option::is_some);
+        self.verdict_stale && (self.bench_all_views || (self.verdict_near && still))
     }
 
     /// Whether the panel's crossing speeds wait to be computed, and the panel or the sweep
