@@ -165,6 +165,10 @@ struct Page {
     verdict_lanes: [Option<Result<crate::design::verdict::LaneVerdict, String>>; 2],
     /// The panel's tables as last put into the page (rules, geometry, sheet).
     verdict_html: [String; 3],
+    /// The panel's construction tolerance run (in a worker of its own).
+    tolerance: TolerancePanel,
+    /// `now_ms()` of the last design change (the panel's tables wait for stillness).
+    verdict_changed_ms: f64,
 }
 
 /// A persistent JS callback.
@@ -257,6 +261,7 @@ pub fn mount() -> Result<(), JsValue> {
     build_static_controls();
     build_verdict_controls();
     wire();
+    wire_tolerance();
     observe_canvas_sizes()?;
     observe_views()?;
     with_app(|app| {
@@ -354,6 +359,8 @@ impl Page {
             verdict_stale: true,
             verdict_lanes: [None, None],
             verdict_html: Default::default(),
+            tolerance: TolerancePanel::default(),
+            verdict_changed_ms: f64::NEG_INFINITY,
         })
     }
 
