@@ -167,6 +167,17 @@ pub const POLYNOMIAL_DEGREE: Bound = bound(
 /// Readings of pasted string-gauge readings.
 pub const GAUGE_READINGS: Bound = bound(3.0, 20_000.0, "", "the longest hump read every 2.5 mm");
 
+/// Characters of the page's readings box. 20 000 readings of a spreadsheet's widest lines
+/// (`x;y` with ten digits each) are under 500 000 characters; a browser lays out a text box of
+/// ten million characters for tens of seconds (2-core VM: over 30 s), so a larger paste or
+/// drop is refused before it reaches the box.
+pub const GAUGE_TEXT_CHARS: Bound = bound(
+    0.0,
+    1_000_000.0,
+    "characters",
+    "20 000 readings of the widest spreadsheet lines fit in half of it",
+);
+
 /// Points of a sampled hump (measured points, or the effective road of tire enveloping,
 /// whose grid has at most 400 000 intervals).
 pub const SAMPLE_POINTS: Bound = bound(

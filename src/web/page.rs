@@ -148,6 +148,8 @@ struct Page {
     /// Milliseconds of each part of the recent frames, by name (the benchmark's breakdown).
     phases: Vec<(&'static str, Vec<f64>)>,
     persist_timer: Option<i32>,
+    /// The last save to localStorage failed (said once; the link keeps the design).
+    storage_failed: bool,
     /// Per lane: the edited vehicle that picking a preset replaced, until it is restored or
     /// the lane is edited again (nothing the user made is lost to a pick).
     replaced: [Option<crate::design::Lane>; 2],
@@ -352,6 +354,7 @@ impl Page {
             compute_ms: Vec::new(),
             phases: Vec::new(),
             persist_timer: None,
+            storage_failed: false,
             replaced: [None, None],
             travel: [None, None],
             bottoming: [None, None],

@@ -30,6 +30,7 @@ use crate::support::{Browser, Step, MAX_WAIT};
 
 mod a11y;
 mod csp;
+mod hostile;
 mod reentry;
 
 /// The range inputs of the design.
@@ -188,6 +189,26 @@ impl Run<'_> {
             "an input that arrives while the page is at work runs when that work ends (not \
              dropped)",
             reentry,
+        )
+        .await;
+        let storage = self.storage_refuses().await;
+        self.record(
+            "localStorage that refuses to save: said once, the link keeps the design, said again \
+             when saving works",
+            storage,
+        )
+        .await;
+        let links = self.megabyte_links().await;
+        self.record(
+            "a link of a megabyte: garbage refused with a message (the saved design shown), a \
+             valid one loads",
+            links,
+        )
+        .await;
+        let paste = self.ten_megabyte_paste().await;
+        self.record(
+            "a 10 MB paste of readings: refused with a message naming the limit, design unchanged",
+            paste,
         )
         .await;
         let csp = self.content_security_policy().await;

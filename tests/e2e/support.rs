@@ -413,6 +413,18 @@ impl Browser {
         self.wait_ready().await
     }
 
+    /// Loads the page afresh with `hash` (`#d=…`) in its address (through about:blank, so that
+    /// a hash-only change still loads the document) and waits until it is ready.
+    pub async fn open_with_hash(&self, hash: &str) -> Step {
+        let url = format!("{}{hash}", self.page_url);
+        bounded("load the page with a hash", async {
+            self.client.goto("about:blank").await.map_err(cmd)?;
+            self.client.goto(&url).await.map_err(cmd)
+        })
+        .await?;
+        self.wait_ready().await
+    }
+
     pub async fn wait_ready(&self) -> Step {
         self.wait_until(
             "body[data-ready=true] (the wasm module started)",
