@@ -197,11 +197,15 @@ impl Page {
         let Some(rest) = self.fill.take() else {
             return Ok(());
         };
-        let Some(thin) = self.sweeps.take() else {
+        if self.sweeps.is_none() {
+            return Ok(());
+        }
+        let want = self.figure().want();
+        // On an error the thinned sweeps stay shown (the message says what failed).
+        let more = self.sweep_lanes(&rest, want, ["fill car", "fill truck"])?;
+        let Some(thin) = &self.sweeps else {
             return Ok(());
         };
-        let want = self.figure().want();
-        let more = self.sweep_lanes(&rest, want, ["fill car", "fill truck"])?;
         let merged = [0, 1].map(|k| thinned::merge(&thin[k], &more[k]));
         self.grid_note = String::new();
         self.set_sweeps(merged)
