@@ -212,6 +212,44 @@ pub const GAUGE_SPACING_M: Bound = bound(
     "a gauge is read every few centimetres, at most every few metres along a long hump",
 );
 
+// --- measured crossings (`hump calibrate --measured`, the page's calibrate section) -----------
+
+/// Samples of a measured crossing record.
+pub const RECORD_SAMPLES: Bound = bound(
+    8.0,
+    200_000.0,
+    "",
+    "a minute at 1 kHz is 60 000; fewer than 8 do not describe a crossing",
+);
+
+/// Time span of a measured crossing record, s. A crossing takes seconds (a 50 m table at
+/// 1 km/h, 3 minutes); the time offset is searched over the whole record, so an hour's log is
+/// cut to the crossing first.
+pub const RECORD_SPAN_S: Bound = bound(
+    0.0,
+    3600.0,
+    "s",
+    "a crossing lasts seconds to minutes; cut a longer log to the crossing",
+);
+
+/// A time of a measured record on the logger's clock, s: any clock, epoch seconds included
+/// (1.7·10⁹ today), that still resolves a microsecond.
+pub const RECORD_TIME_S: Bound = bound(
+    -1.0e10,
+    1.0e10,
+    "s",
+    "a logger's clock, epoch seconds included, resolving a microsecond",
+);
+
+/// A measured acceleration, m/s² (pitch: rad/s²). A seat or body over a hump sees a few g;
+/// beyond 100 g the sensor clipped or the unit is not SI (milli-g counts, say).
+pub const RECORD_ACC: Bound = bound(
+    -1000.0,
+    1000.0,
+    "m/s² (pitch: rad/s²)",
+    "about 100 g; beyond it the sensor clipped or the unit is not SI",
+);
+
 // --- vehicles --------------------------------------------------------------------------------
 
 /// A mass of a vehicle model (seat and rider, body, cab, axle), kg.

@@ -3,6 +3,30 @@
 
 use thiserror::Error;
 
+/// A number as a message shows it: as Rust writes it from 1e-4 to 1e15 (and 0), in exponent
+/// form beyond, where `{}` would write 1e300 as 301 digits and 1e-300 as 302.
+///
+/// ```
+/// use hump::error::Shown;
+/// assert_eq!(Shown(0.0001).to_string(), "0.0001");
+/// assert_eq!(Shown(-2.5e6).to_string(), "-2500000");
+/// assert_eq!(Shown(1e300).to_string(), "1e300");
+/// assert_eq!(Shown(-1.5e-300).to_string(), "-1.5e-300");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-4..1e15).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 /// Result alias used throughout the crate.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -11,7 +35,7 @@ pub type Result<T> = std::result::Result<T, Error>;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum Error {
     /// A numeric parameter is outside its physical range or not finite.
-    #[error("`{field}` = {value}: {reason}")]
+    #[error("`{field}` = {}: {reason}", Shown(*.value))]
     InvalidParameter {
         /// Key or parameter name (the MODEL.md symbol where there is one).
         field: String,

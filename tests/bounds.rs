@@ -331,7 +331,7 @@ fn gauge_spacing_and_reading_count_are_bounded() {
     let err = gauge::parse("80, 60, 40, 60, 80", LengthUnit::Mm, None, Some(1e-9)).unwrap_err();
     let msg = err.to_string();
     assert!(
-        msg.contains("spacing 0.000000001 m") && msg.contains("between 0.001 and 10 m"),
+        msg.contains("spacing 1e-9 m") && msg.contains("between 0.001 and 10 m"),
         "{msg}"
     );
     let many = vec!["80"; 20_001].join("\n");

@@ -894,11 +894,13 @@ fn align(
             out.extend(buf.iter().zip(meas).map(|(p, m)| s * (p - m)));
         }
     };
-    let mut out = Vec::new();
-    let mut cost = |offset: f64| {
-        residuals(offset, &mut out);
-        out.iter().map(|r| r * r).sum::<f64>()
-    };
+    // The search's cost is the sum of squares of `residuals`, taken without visiting every
+    // sample: outside the simulated crossing the model is 0, so there each residual is the
+    // scaled measurement, whose sum of squares comes from a running sum. Each offset then costs
+    // the samples the crossing covers (plus a binary search), not the whole record: a minute's
+    // record at 1 kHz is 15 000 offsets of a 1 s crossing, 60 times fewer operations.
+    let squares = running_squares(record);
+    let cost = |offset: f64| window_cost(record, crossing, &scales, &squares, offset);
     let offset = match given {
         Some(o) => o,
         None => {
@@ -948,6 +950,62 @@ fn align(
     let mut res = Vec::new();
     residuals(offset, &mut res);
     (offset, res)
+}
+
+/// Each channel's running sum of squares: element i is the sum over the first i samples.
+fn running_squares(record: &Record) -> Vec<Vec<f64>> {
+    record
+        .channels
+        .iter()
+        .map(|(_, v)| {
+            let mut acc = 0.0;
+            std::iter::once(0.0)
+                .chain(v.iter().map(|x| {
+                    acc += x * x;
+                    acc
+                }))
+                .collect()
+        })
+        .collect()
+}
+
+/// The sum of squares of [`align`]'s residuals at `offset` (each channel scaled by
+/// `scales`), visiting only the samples the simulated crossing covers: outside it the model
+/// is 0, so each residual there is the scaled measurement, whose squares come from `squares`
+/// ([`running_squares`]). An offset then costs the crossing's samples and a binary search,
+/// not the whole record: a minute's record at 1 kHz is 15 000 offsets of a 1 s crossing, 60
+/// times fewer operations.
+fn window_cost(
+    record: &Record,
+    crossing: &crate::sim::Crossing,
+    scales: &[f64],
+    squares: &[Vec<f64>],
+    offset: f64,
+) -> f64 {
+    let whole = |q: &Vec<f64>| q.last().copied().unwrap_or(0.0);
+    let (Some(&first), Some(&last)) = (crossing.t.first(), crossing.t.last()) else {
+        return squares
+            .iter()
+            .zip(scales)
+            .map(|(q, s)| s * s * whole(q))
+            .sum();
+    };
+    // The samples whose shifted time lies in the crossing, as `sample_at` decides it.
+    let lo = record.t_s.partition_point(|&t| t - offset < first);
+    let hi = record.t_s.partition_point(|&t| t - offset <= last);
+    let mut total = 0.0;
+    for (((ch, meas), s), q) in record.channels.iter().zip(scales).zip(squares) {
+        let outside = (whole(q) - (q[hi] - q[lo])).max(0.0);
+        let probe = crossing.probe(ch.probe());
+        let mut j = 0;
+        let mut inside = 0.0;
+        for (t, m) in record.t_s[lo..hi].iter().zip(&meas[lo..hi]) {
+            let d = record::interpolate(&crossing.t, probe, t - offset, &mut j) - m;
+            inside += d * d;
+        }
+        total += s * s * (outside + inside);
+    }
+    total
 }
 
 /// The model's probe at the record's times, the front wheel reaching the hump at `offset`
@@ -1353,6 +1411,49 @@ mod tests {
         assert!((f.value(0.5) - 17_000.0).abs() < 1e-6);
         assert!((f.value(f.unit_of(30_000.0)) - 30_000.0).abs() < 1e-6);
         assert!((f.value(0.0) - f.lo).abs() < 1e-9 && (f.value(1.0) - f.hi).abs() < 1e-6);
+    }
+
+    #[test]
+    fn window_cost_is_the_direct_sum_of_squares() {
+        // A record that starts before the crossing and runs on after it, with samples on an
+        // irregular clock, against the direct sum over every sample (the model 0 outside).
+        let car = Vehicle::preset("car").unwrap();
+        let eval = Evaluator::new(&car).unwrap();
+        let crossing = eval
+            .crossing(&crate::profile::preset("standard").unwrap(), 25.0)
+            .unwrap();
+        let t_end = crossing.t[crossing.t.len() - 1];
+        let n = 900;
+        let t_s: Vec<f64> = (0..n)
+            .map(|i| 3.0 + (i as f64) * (t_end + 2.0) / n as f64 + 1e-4 * ((i * 7) % 5) as f64)
+            .collect();
+        let seat: Vec<f64> = t_s.iter().map(|t| (3.0 * t).sin() + 0.2).collect();
+        let body: Vec<f64> = t_s.iter().map(|t| (1.3 * t).cos()).collect();
+        let record = Record {
+            t_s,
+            channels: vec![(record::Channel::Seat, seat), (record::Channel::Body, body)],
+        };
+        let scales = [0.7, 1.9];
+        let squares = running_squares(&record);
+        let mut buf = Vec::new();
+        for k in 0..400 {
+            // Offsets from well before the record to well after it.
+            let offset = -1.0 + k as f64 * (t_end + 8.0) / 400.0;
+            let mut direct = 0.0;
+            for ((ch, meas), s) in record.channels.iter().zip(scales) {
+                sample_shifted(&record, &crossing, ch.probe(), offset, &mut buf);
+                direct += buf
+                    .iter()
+                    .zip(meas)
+                    .map(|(p, m)| (s * (p - m)).powi(2))
+                    .sum::<f64>();
+            }
+            let fast = window_cost(&record, &crossing, &scales, &squares, offset);
+            assert!(
+                (fast - direct).abs() <= 1e-12 * direct.max(1.0),
+                "offset {offset}: {fast} vs {direct}"
+            );
+        }
     }
 
     #[test]

@@ -4,14 +4,15 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::bounds::{Bound, RECORD_ACC, RECORD_SAMPLES, RECORD_SPAN_S, RECORD_TIME_S};
+use crate::error::{Error, Result, Shown};
 use crate::sim::probe;
 
-/// Fewest samples a record must have.
-pub const MIN_SAMPLES: usize = 8;
+/// Fewest samples a record must have ([`RECORD_SAMPLES`]).
+pub const MIN_SAMPLES: usize = RECORD_SAMPLES.min as usize;
 
-/// Most samples a record may have (a minute at 1 kHz is 60 000; beyond that, resample).
-pub const MAX_SAMPLES: usize = 200_000;
+/// Most samples a record may have ([`RECORD_SAMPLES`]; beyond that, resample).
+pub const MAX_SAMPLES: usize = RECORD_SAMPLES.max as usize;
 
 /// One acceleration channel of a record.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -61,8 +62,9 @@ pub struct Record {
 impl Record {
     /// Reads CSV text with a header row. The header must have `t_s` and at least one of
     /// `seat_acc_ms2`, `body_acc_ms2`, `pitch_acc_rads2`; every value in those columns must
-    /// be a finite number and the times strictly increasing. `context` names the file in
-    /// errors.
+    /// be a finite number, the times strictly increasing and within [`RECORD_TIME_S`], their
+    /// span within [`RECORD_SPAN_S`], and the accelerations within [`RECORD_ACC`]. `context`
+    /// names the file in errors.
     pub fn from_csv(text: &str, context: &str) -> Result<Record> {
         let parse_err = |message: String| Error::Parse {
             context: context.to_string(),
@@ -97,11 +99,12 @@ impl Record {
         let mut values: Vec<Vec<f64>> = vec![Vec::new(); cols.len()];
         for (i, line) in lines {
             let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-            let cell = |j: usize, name: &str| -> Result<f64> {
+            let cell = |j: usize, name: &str, range: &Bound| -> Result<f64> {
                 let c = cells.get(j).ok_or_else(|| {
                     parse_err(format!("line {}: no value in column `{name}`", i + 1))
                 })?;
-                c.parse::<f64>()
+                let v = c
+                    .parse::<f64>()
                     .ok()
                     .filter(|v| v.is_finite())
                     .ok_or_else(|| {
@@ -109,20 +112,44 @@ impl Record {
                             "line {}: `{name}` = `{c}` is not a finite number",
                             i + 1
                         ))
-                    })
+                    })?;
+                if !range.contains(v) {
+                    return Err(parse_err(format!(
+                        "line {}: `{name}` = {}: {}",
+                        i + 1,
+                        Shown(v),
+                        range.describe()
+                    )));
+                }
+                Ok(v)
             };
-            let t = cell(t_col, "t_s")?;
+            let t = cell(t_col, "t_s", &RECORD_TIME_S)?;
             if let Some(&last) = t_s.last() {
                 if t <= last {
                     return Err(parse_err(format!(
-                        "line {}: t_s = {t} does not increase (previous {last})",
-                        i + 1
+                        "line {}: t_s = {} does not increase (previous {})",
+                        i + 1,
+                        Shown(t),
+                        Shown(last)
+                    )));
+                }
+            }
+            if let Some(&first) = t_s.first() {
+                if !RECORD_SPAN_S.contains(t - first) {
+                    return Err(parse_err(format!(
+                        "line {}: t_s = {} is {} s after the first sample ({}); the record's \
+                         span {}",
+                        i + 1,
+                        Shown(t),
+                        Shown(t - first),
+                        Shown(first),
+                        RECORD_SPAN_S.describe()
                     )));
                 }
             }
             t_s.push(t);
             for (k, &(c, j)) in cols.iter().enumerate() {
-                values[k].push(cell(j, c.column())?);
+                values[k].push(cell(j, c.column(), &RECORD_ACC)?);
             }
             if t_s.len() > MAX_SAMPLES {
                 return Err(parse_err(format!(
@@ -196,17 +223,26 @@ pub(crate) fn sample_at(t: &[f64], y: &[f64], at: impl Iterator<Item = f64>, out
             out.push(0.0);
             continue;
         }
-        while j + 1 < n && t[j + 1] < x {
-            j += 1;
-        }
-        if j + 1 >= n {
-            out.push(y[n - 1]);
-            continue;
-        }
-        let (t0, t1) = (t[j], t[j + 1]);
-        let w = if t1 > t0 { (x - t0) / (t1 - t0) } else { 0.0 };
-        out.push(y[j] + w * (y[j + 1] - y[j]));
+        out.push(interpolate(t, y, x, &mut j));
     }
+}
+
+/// (`t`, `y`) at `x` inside `t`'s span, linearly; `j` is where the previous, smaller `x` was
+/// found (start at 0), so increasing `x`s cost one pass over `t`.
+pub(crate) fn interpolate(t: &[f64], y: &[f64], x: f64, j: &mut usize) -> f64 {
+    let n = t.len().min(y.len());
+    if n == 0 {
+        return 0.0;
+    }
+    while *j + 1 < n && t[*j + 1] < x {
+        *j += 1;
+    }
+    if *j + 1 >= n {
+        return y[n - 1];
+    }
+    let (t0, t1) = (t[*j], t[*j + 1]);
+    let w = if t1 > t0 { (x - t0) / (t1 - t0) } else { 0.0 };
+    y[*j] + w * (y[*j + 1] - y[*j])
 }
 
 #[cfg(test)]
@@ -235,6 +271,40 @@ mod tests {
         assert!(e.to_string().contains("does not increase"), "{e}");
         let e = Record::from_csv("t_s,seat_acc_ms2\n0,1\n1,abc\n", "r.csv").unwrap_err();
         assert!(e.to_string().contains("line 3"), "{e}");
+    }
+
+    #[test]
+    fn refuses_times_and_accelerations_outside_their_ranges() {
+        let rows = |t0: f64, dt: f64, a: f64| {
+            let mut s = String::from("t_s,seat_acc_ms2\n");
+            for i in 0..10 {
+                s += &format!(
+                    "{},{}\n",
+                    t0 + dt * f64::from(i),
+                    if i == 5 { a } else { 1.0 }
+                );
+            }
+            s
+        };
+        // A logger's epoch clock is fine.
+        assert!(Record::from_csv(&rows(1.7e9, 0.01, 3.0), "r.csv").is_ok());
+        let e = Record::from_csv(&rows(1e300, 1e290, 3.0), "r.csv").unwrap_err();
+        assert!(
+            e.to_string().contains("`t_s` = 1e300: must be between"),
+            "{e}"
+        );
+        let e = Record::from_csv(&rows(0.0, 500.0, 3.0), "r.csv").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 10: t_s = 4000 is 4000 s after"),
+            "{e}"
+        );
+        let e = Record::from_csv(&rows(0.0, 0.01, 9.81e3), "r.csv").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 7: `seat_acc_ms2` = 9810: must be between -1000"),
+            "{e}"
+        );
     }
 
     #[test]

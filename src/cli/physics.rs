@@ -85,7 +85,7 @@ impl ModelArgs {
 fn length_m(s: &str, bound: &hump::bounds::Bound) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
         Ok(v) if bound.contains(v) => Ok(v),
-        Ok(v) => Err(format!("{v} m {}", bound.describe())),
+        Ok(v) => Err(format!("{} m {}", hump::error::Shown(v), bound.describe())),
         Err(_) => Err("not a number (a length in metres)".into()),
     }
 }

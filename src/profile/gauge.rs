@@ -179,7 +179,11 @@ pub fn parse(
                 if !bounds::GAUGE_SPACING_M.contains(dx) {
                     return Err(Error::Gauge {
                         line: 0,
-                        reason: format!("spacing {dx} m {}", bounds::GAUGE_SPACING_M.describe()),
+                        reason: format!(
+                            "spacing {} m {}",
+                            crate::error::Shown(dx),
+                            bounds::GAUGE_SPACING_M.describe()
+                        ),
                     });
                 }
                 dx
