@@ -28,7 +28,7 @@ max_len=4096
 jobs=1
 smoke=false
 targets=()
-all_targets=(gauge_text profile_json vehicle_json design_link saved_run optimizer_settings parse_then_evaluate)
+all_targets=(gauge_text profile_json vehicle_json design_link saved_run optimizer_settings parse_then_evaluate measured_record)
 
 while [[ $# -gt 0 ]]; do
     case "$1" in
@@ -89,15 +89,17 @@ run_target() {
         n="$runs"
         s="$seed"
     fi
-    started="$(date +%s)"
+    started="$(date +%s.%N)"
     "${nice_cmd[@]}" "$bin" -runs="$n" -seed="$s" -max_len="$max_len" -timeout=20 -rss_limit_mb=2048 \
         -print_final_stats=1 -dict=fuzz/hump.dict -artifact_prefix="$target_dir/artifacts/$t/" \
         "$work" "fuzz/corpus/$t" "fuzz/regressions/$t" >"$log" 2>&1 || status=$?
-    elapsed=$(( $(date +%s) - started ))
+    elapsed="$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')"
     $smoke && rm -rf "$work"
     local execs rate
     execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)"
-    rate="$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)"
+    # libFuzzer's own average is whole executions per whole second since its start (0 for a
+    # run under a second); this is the run's, over the wall time the script measured.
+    rate="$(awk -v n="${execs:-0}" -v t="$elapsed" 'BEGIN { if (t > 0) printf "%.0f", n / t; else print "?" }')"
     printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%FT%TZ)" "$t" "$($smoke && echo smoke || echo long)" \
         "$n" "${execs:-?}" "${rate:-?}" "$elapsed" "$status" >>"$stats"
     if [[ "$status" -ne 0 ]] && grep -q 'libFuzzer: run interrupted' "$log"; then

@@ -10,6 +10,9 @@
 //! hump::fuzzing::profile_json(b"\xff not json");
 //! ```
 
+use std::sync::OnceLock;
+
+use crate::calibrate::Record;
 use crate::design::optimize::{OptimizeSettings, PanelInput};
 use crate::design::Design;
 use crate::metrics::Evaluator;
@@ -31,6 +34,7 @@ pub const TARGETS: &[(&str, Entry)] = &[
     ("saved_run", saved_run),
     ("optimizer_settings", optimizer_settings),
     ("parse_then_evaluate", parse_then_evaluate),
+    ("measured_record", measured_record),
 ];
 
 fn text(data: &[u8]) -> std::borrow::Cow<'_, str> {
@@ -233,4 +237,48 @@ pub fn parse_then_evaluate(data: &[u8]) {
             "seat acceleration {seat} of {profile:?} at {speed_kmh}"
         );
     }
+}
+
+/// A measured crossing as CSV (`hump calibrate --measured`, the page's calibrate section): an
+/// accepted record has strictly increasing times within their bounds and one value a time in
+/// every channel. A record that validates is then aligned, as the calibration aligns it,
+/// with the car's crossing of the standard hump at 30 km/h (the offset search over the whole
+/// record): the offset is finite and so is every residual.
+pub fn measured_record(data: &[u8]) {
+    let Ok(record) = Record::from_csv(&text(data), "record") else {
+        return;
+    };
+    assert!(record.t_s.windows(2).all(|w| w[0] < w[1]), "{record:?}");
+    assert!(record
+        .t_s
+        .iter()
+        .all(|t| crate::bounds::RECORD_TIME_S.contains(*t)));
+    assert!(!record.channels.is_empty());
+    assert!(record
+        .channels
+        .iter()
+        .all(|(_, v)| v.len() == record.t_s.len() && v.iter().all(|x| x.is_finite())));
+    assert!(crate::bounds::RECORD_SPAN_S.contains(record.duration_s()));
+    assert!(record.median_step_s() > 0.0);
+    if record.validate("record").is_err() {
+        return;
+    }
+    static CROSSING: OnceLock<(crate::sim::Crossing, f64)> = OnceLock::new();
+    let (crossing, span_s) = CROSSING.get_or_init(|| {
+        let car = Vehicle::preset("car").expect("the car preset");
+        let evaluator = Evaluator::new(&car).expect("the car assembles");
+        let profile = crate::profile::preset("standard").expect("the standard hump");
+        let crossing = evaluator
+            .crossing(&profile, 30.0)
+            .expect("the car crosses the standard hump");
+        let span_s = (profile.length() + evaluator.model().wheelbase()) / crate::kmh_to_ms(30.0);
+        (crossing, span_s)
+    });
+    let (offset, residuals) = crate::calibrate::align(&record, crossing, *span_s, None);
+    assert!(offset.is_finite(), "offset {offset} of {record:?}");
+    assert_eq!(residuals.len(), record.t_s.len() * record.channels.len());
+    assert!(
+        residuals.iter().all(|r| r.is_finite()),
+        "residuals of {record:?}"
+    );
 }

@@ -89,4 +89,5 @@ replay_tests!(
     saved_run,
     optimizer_settings,
     parse_then_evaluate,
+    measured_record,
 );

@@ -870,7 +870,7 @@ impl Problem for Calibration {
 /// The record's best time offset (given, or searched), and its unweighted residuals
 /// (a_fit − a)/(RMS(a)·√(C·N)), whose sum of squares is the mean squared normalised RMS error
 /// over the channels.
-fn align(
+pub(crate) fn align(
     record: &Record,
     crossing: &crate::sim::Crossing,
     span_s: f64,
