@@ -32,6 +32,7 @@ mod a11y;
 mod csp;
 mod hostile;
 mod reentry;
+mod workers;
 
 /// The range inputs of the design.
 const RANGES: [&str; 6] = ["a1", "a2", "a3", "a4", "a5", "length"];
@@ -209,6 +210,29 @@ impl Run<'_> {
         self.record(
             "a 10 MB paste of readings: refused with a message naming the limit, design unchanged",
             paste,
+        )
+        .await;
+        let throws = self.storage_throws_at_start().await;
+        self.record(
+            "localStorage that throws from the page's first line: the page starts with the \
+             link's design (or the default, saying why), edits work and stay in the link",
+            throws,
+        )
+        .await;
+        let burst = self.burst_during_a_run().await;
+        self.record(
+            "250 a1 inputs, one every 6 ms or as fast as the frames allow, while the optimizer \
+             runs: frames keep coming, the last input wins and is kept, the run finishes in its \
+             worker",
+            burst,
+        )
+        .await;
+        let dying = self.workers_die_mid_run().await;
+        self.record(
+            "workers killed mid-run: the optimizer's run goes on in the page to the \
+             uninterrupted result; the tolerance run says it was lost and runs again in a new \
+             worker; the design is untouched",
+            dying,
         )
         .await;
         let csp = self.content_security_policy().await;

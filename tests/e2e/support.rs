@@ -502,6 +502,72 @@ impl Browser {
     }
 }
 
+/// A Chrome DevTools Protocol command through chromedriver's `goog/cdp/execute` endpoint (to
+/// the page's target): what WebDriver cannot do, such as a script that runs before the page's
+/// own on every load (`Page.addScriptToEvaluateOnNewDocument`).
+#[derive(Debug)]
+struct CdpExecute {
+    cmd: String,
+    params: Value,
+}
+
+impl fantoccini::wd::WebDriverCompatibleCommand for CdpExecute {
+    fn endpoint(
+        &self,
+        base_url: &url::Url,
+        session_id: Option<&str>,
+    ) -> Result<url::Url, url::ParseError> {
+        base_url.join(&format!(
+            "session/{}/goog/cdp/execute",
+            session_id.unwrap_or_default()
+        ))
+    }
+
+    fn method_and_body(&self, _request_url: &url::Url) -> (http::Method, Option<String>) {
+        let body = json!({ "cmd": self.cmd, "params": self.params });
+        (http::Method::POST, Some(body.to_string()))
+    }
+}
+
+impl Browser {
+    /// Runs the DevTools command `cmd` with `params`; returns its result.
+    pub async fn cdp(&self, cmd: &str, params: Value) -> Step<Value> {
+        let command = CdpExecute {
+            cmd: cmd.to_string(),
+            params,
+        };
+        bounded(cmd, async {
+            self.client.issue_cmd(command).await.map_err(self::cmd)
+        })
+        .await
+    }
+
+    /// Makes `source` run before the page's own scripts on every later load (and reload) of
+    /// this session; returns the identifier that [`Browser::forget_on_load`] takes.
+    pub async fn run_on_load(&self, source: &str) -> Step<String> {
+        let v = self
+            .cdp(
+                "Page.addScriptToEvaluateOnNewDocument",
+                json!({ "source": source }),
+            )
+            .await?;
+        v.get("identifier")
+            .and_then(Value::as_str)
+            .map(str::to_string)
+            .ok_or_else(|| format!("Page.addScriptToEvaluateOnNewDocument returned {v}"))
+    }
+
+    /// Stops a script of [`Browser::run_on_load`] from running at later loads.
+    pub async fn forget_on_load(&self, identifier: &str) -> Step {
+        self.cdp(
+            "Page.removeScriptToEvaluateOnNewDocument",
+            json!({ "identifier": identifier }),
+        )
+        .await
+        .map(|_| ())
+    }
+}
+
 /// `fut`, failing with a message naming `what` if it takes longer than [`MAX_WAIT`].
 pub async fn bounded<T>(what: &str, fut: impl Future<Output = Step<T>>) -> Step<T> {
     match tokio::time::timeout(MAX_WAIT, fut).await {
