@@ -250,6 +250,13 @@ pub const RECORD_ACC: Bound = bound(
     "about 100 g; beyond it the sensor clipped or the unit is not SI",
 );
 
+/// Most sample visits one record's time-offset search may take for one candidate vehicle
+/// (offsets searched × samples the crossing covers × channels). A minute's record at 1 kHz,
+/// three channels, a 3 s crossing is 1.4·10⁸ (about 0.1 s natively, so a whole calibration of
+/// 950 candidates takes minutes); a longer record is refused before the search starts, asking
+/// for it to be cut to the crossing.
+pub const MAX_RECORD_SEARCH: f64 = 2.0e8;
+
 // --- vehicles --------------------------------------------------------------------------------
 
 /// A mass of a vehicle model (seat and rider, body, cab, axle), kg.

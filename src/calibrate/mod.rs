@@ -491,6 +491,26 @@ impl Calibration {
                             ),
                         });
                     }
+                    let work = record_search_work(
+                        record,
+                        needed,
+                        crate::sim::SimOptions::default().settle_s,
+                    );
+                    if work > crate::bounds::MAX_RECORD_SEARCH {
+                        return Err(Error::Parse {
+                            context: name.clone(),
+                            message: format!(
+                                "the record spans {:.1} s with {} samples; searching it for the \
+                                 {needed:.2} s crossing would take about {} sample visits per \
+                                 candidate vehicle (at most {}): cut it to a few seconds before \
+                                 and after the crossing",
+                                record.duration_s(),
+                                record.t_s.len(),
+                                crate::error::Shown(work.round()),
+                                crate::error::Shown(crate::bounds::MAX_RECORD_SEARCH)
+                            ),
+                        });
+                    }
                 }
             }
         }
@@ -952,6 +972,16 @@ pub(crate) fn align(
     (offset, res)
 }
 
+/// About how many samples [`align`]'s offset search visits for one candidate: the offsets of
+/// its grid (as `align` makes it) times the samples a crossing of `span_s` and its settling
+/// (taken as twice `settle_s`) covers, times the channels.
+fn record_search_work(record: &Record, span_s: f64, settle_s: f64) -> f64 {
+    let dt = record.median_step_s().max(1e-9);
+    let offsets = ((record.duration_s() - span_s).max(0.0) / dt.max(0.004)).min(100_000.0) + 1.0;
+    let window = ((span_s + 2.0 * settle_s) / dt).min(record.t_s.len() as f64);
+    offsets * window * record.channels.len() as f64
+}
+
 /// Each channel's running sum of squares: element i is the sum over the first i samples.
 fn running_squares(record: &Record) -> Vec<Vec<f64>> {
     record
@@ -1411,6 +1441,56 @@ mod tests {
         assert!((f.value(0.5) - 17_000.0).abs() < 1e-6);
         assert!((f.value(f.unit_of(30_000.0)) - 30_000.0).abs() < 1e-6);
         assert!((f.value(0.0) - f.lo).abs() < 1e-9 && (f.value(1.0) - f.hi).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_record_too_long_to_search_is_refused_before_the_search() {
+        // Ten minutes at 250 Hz, three channels: about 5·10^8 sample visits a candidate.
+        let n = 600_000 / 4;
+        let t_s: Vec<f64> = (0..n).map(|i| i as f64 * 0.004).collect();
+        let ch: Vec<f64> = t_s.iter().map(|t| (7.0 * t).sin()).collect();
+        let long = Record {
+            t_s: t_s.clone(),
+            channels: vec![
+                (record::Channel::Seat, ch.clone()),
+                (record::Channel::Body, ch.clone()),
+                (record::Channel::Pitch, ch.clone()),
+            ],
+        };
+        let target = |record: Record| {
+            Target::new(TargetKind::Measured {
+                name: "log.csv".into(),
+                record,
+                profile: crate::profile::preset("standard").unwrap(),
+                profile_name: "standard".into(),
+                kmh: 5.0,
+            })
+        };
+        let car = Vehicle::preset("car").unwrap();
+        let free = [("k_sf".to_string(), None)];
+        let e = Calibration::new(
+            car.clone(),
+            &free,
+            vec![target(long)],
+            CalibrationSettings::default(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("cut it to a few seconds"), "{e}");
+        assert!(e.contains("log.csv: the record spans 600.0 s"), "{e}");
+        // Its first 20 s are accepted.
+        let k = 5_000;
+        let short = Record {
+            t_s: t_s[..k].to_vec(),
+            channels: vec![(record::Channel::Seat, ch[..k].to_vec())],
+        };
+        assert!(Calibration::new(
+            car,
+            &free,
+            vec![target(short)],
+            CalibrationSettings::default()
+        )
+        .is_ok());
     }
 
     #[test]
