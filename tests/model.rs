@@ -406,3 +406,34 @@ fn merging_the_loading_area_is_conservative_on_the_standard_hump() {
     }
     assert!(lb > la + 5.0, "lift-off merged {la}, separate {lb}");
 }
+
+/// A hump that lifts a wheel off already at the grid's first speed: the lift-off speed is
+/// refined down from it (to the slowest accepted speed, 1 km/h), not reported as the first
+/// grid speed. Against a fine grid that starts at 1 km/h (0.1 km/h apart, then bisected).
+#[test]
+fn liftoff_below_the_first_grid_speed_is_refined_down() {
+    use hump::metrics::Evaluator;
+    let car = Vehicle::preset("car").unwrap();
+    let e = Evaluator::new(&car).unwrap();
+    let bump = hump::profile::preset("short-bump").unwrap();
+    let coarse: Vec<f64> = (4..=12).map(|i| f64::from(i) * 5.0).collect();
+    assert!(
+        e.lifts_off(&bump, coarse[0]).unwrap(),
+        "the test needs a lift-off at 20 km/h"
+    );
+    let fine: Vec<f64> = (10..=600).map(|i| f64::from(i) / 10.0).collect();
+    let from_coarse = e.liftoff_speed(&bump, &coarse, 0.01).unwrap().unwrap();
+    let from_fine = e.liftoff_speed(&bump, &fine, 0.01).unwrap().unwrap();
+    assert!(from_coarse < 19.0, "refined down: {from_coarse}");
+    assert!(
+        (from_coarse - from_fine).abs() <= 0.02,
+        "{from_coarse} from 20 km/h up, {from_fine} from 1 km/h up"
+    );
+    // The sweep's lift-off speed agrees.
+    let sweep = e.sweep(&bump, &coarse).unwrap();
+    let from_sweep = e
+        .liftoff_speed_from_sweep(&bump, &sweep, 0.01)
+        .unwrap()
+        .unwrap();
+    assert_eq!(from_sweep, from_coarse);
+}

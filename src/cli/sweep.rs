@@ -399,9 +399,16 @@ pub fn run(args: &SweepArgs) -> CliResult<String> {
     writeln!(out)?;
     let at_first = rs.first().is_some_and(|r| r.liftoff.is_some());
     match liftoff {
+        Some(v) if at_first && v <= hump::bounds::SPEED_KMH.min => write!(
+            out,
+            "Lift-off speed: ≤ {v} km/h (a wheel lifts off even at the slowest speed the model \
+             takes)"
+        )?,
         Some(v) if at_first => write!(
             out,
-            "Lift-off speed: ≤ {v} km/h (a wheel lifts off already at the lowest speed)"
+            "Lift-off speed: {v:.1} km/h (below the sweep's lowest speed, {} km/h: refined \
+             down from it)",
+            sweep.speeds_kmh.first().copied().unwrap_or(f64::NAN)
         )?,
         Some(v) => write!(out, "Lift-off speed: {v:.1} km/h")?,
         None => write!(

@@ -391,8 +391,10 @@ impl Evaluator {
     }
 
     /// Lift-off speed (km/h): the lowest speed on `grid` at which a wheel lifts off, refined by
-    /// bisection against the grid point below it to `tol_kmh`. None when no wheel lifts off
-    /// on the grid.
+    /// bisection against the grid point below it to `tol_kmh`. When a wheel lifts off already
+    /// at the grid's first speed, the refinement goes down from there to the slowest accepted
+    /// speed ([`crate::bounds::SPEED_KMH`], 1 km/h), which is returned when a wheel lifts off
+    /// even there. None when no wheel lifts off on the grid.
     pub fn liftoff_speed(
         &self,
         profile: &Profile,
@@ -404,13 +406,23 @@ impl Evaluator {
         for &s in grid_kmh {
             if self.lifts_off(profile, s)? {
                 return Ok(Some(match below {
-                    None => s,
+                    None => self.below_first(profile, s, tol_kmh)?,
                     Some(lo) => self.bisect(profile, lo, s, tol_kmh)?,
                 }));
             }
             below = Some(s);
         }
         Ok(None)
+    }
+
+    /// The lift-off speed when a wheel lifts off at `first`, the lowest speed looked at: refined
+    /// down to the slowest accepted speed.
+    fn below_first(&self, profile: &Profile, first: f64, tol_kmh: f64) -> Result<f64> {
+        let slowest = crate::bounds::SPEED_KMH.min;
+        if first <= slowest || self.lifts_off(profile, slowest)? {
+            return Ok(slowest);
+        }
+        self.bisect(profile, slowest, first, tol_kmh)
     }
 
     /// Lift-off speed from a finished sweep (no repeated grid evaluations).
@@ -423,7 +435,11 @@ impl Evaluator {
         let idx = sweep.reports.iter().position(|r| r.liftoff.is_some());
         match idx {
             None => Ok(None),
-            Some(0) => Ok(Some(sweep.speeds_kmh[0])),
+            Some(0) => Ok(Some(self.below_first(
+                profile,
+                sweep.speeds_kmh[0],
+                tol_kmh,
+            )?)),
             Some(i) => Ok(Some(self.bisect(
                 profile,
                 sweep.speeds_kmh[i - 1],
