@@ -178,6 +178,17 @@ pub const GAUGE_TEXT_CHARS: Bound = bound(
     "20 000 readings of the widest spreadsheet lines fit in half of it",
 );
 
+/// Characters of the page's calibration record box (a CSV pasted or uploaded): the same
+/// limit as the readings box, for the same reason (a browser lays out ten million characters
+/// for tens of seconds). A million characters hold about 20 000 lines of four columns, 20 s
+/// at 1 kHz; a longer record is for `hump calibrate --measured`.
+pub const RECORD_TEXT_CHARS: Bound = bound(
+    0.0,
+    1_000_000.0,
+    "characters",
+    "20 s at 1 kHz of four columns fits; resample a longer record or use `hump calibrate`",
+);
+
 /// Points of a sampled hump (measured points, or the effective road of tire enveloping,
 /// whose grid has at most 400 000 intervals).
 pub const SAMPLE_POINTS: Bound = bound(

@@ -56,8 +56,10 @@ use crate::optim::ga::{Ga, GaSettings, GaState};
 use crate::optim::{Evaluation, Problem, Solver};
 use crate::profile::Profile;
 
+pub mod job;
 pub mod record;
 
+pub use job::{CalibrationJob, CalibrationOverlay, CalibrationProgress, CalibrationStepper};
 pub use record::{Channel, Record};
 
 /// What a target is.
@@ -261,7 +263,7 @@ struct Fit {
 }
 
 /// The calibrated vehicle and how well it fits.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CalibrationReport {
     /// The calibrated vehicle (a `--vehicle` file).
     pub vehicle: Vehicle,
@@ -277,7 +279,7 @@ pub struct CalibrationReport {
 }
 
 /// One free parameter after the fit.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ParameterFit {
     /// Key, unit, start and bounds.
     #[serde(flatten)]
@@ -301,7 +303,7 @@ pub struct ParameterFit {
 pub const PINNED_THRESHOLD: f64 = 0.01;
 
 /// The Jacobian's singular values and the parameter combinations the targets do not pin.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Identifiability {
     /// Rows (residuals) and columns (free parameters, then one per record offset).
     pub jacobian_shape: (usize, usize),
@@ -672,6 +674,40 @@ impl Calibration {
             parameters,
             identifiability: ident,
         })
+    }
+
+    /// For target `index`, a measured record: the time offset fitted for the vehicle at `x`
+    /// (when its front wheel reached the hump, on the record's clock) and that vehicle's
+    /// simulated channels at the record's times, in the record's channel order (0 outside the
+    /// simulated crossing, as the misfit sees them).
+    pub fn simulated_record(&self, x: &[f64], index: usize) -> Result<(f64, Vec<Vec<f64>>)> {
+        let Some(TargetKind::Measured {
+            record,
+            profile,
+            kmh,
+            ..
+        }) = self.targets.get(index).map(|t| &t.kind)
+        else {
+            return Err(Error::invalid(
+                "target",
+                index as f64,
+                "is not a measured record",
+            ));
+        };
+        let eval = Evaluator::new(&self.vehicle(x)?)?;
+        let crossing = eval.crossing(profile, *kmh)?;
+        let span = (profile.length() + eval.model().wheelbase()) / crate::kmh_to_ms(*kmh);
+        let (offset, _) = align(record, &crossing, span, None);
+        let channels = record
+            .channels
+            .iter()
+            .map(|(c, _)| {
+                let mut out = Vec::new();
+                sample_shifted(record, &crossing, c.probe(), offset, &mut out);
+                out
+            })
+            .collect();
+        Ok((offset, channels))
     }
 
     /// Central-difference Jacobian in relative parameters (and record offsets), its SVD, and

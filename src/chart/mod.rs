@@ -8,7 +8,8 @@
 //! - [`SideView`] + [`draw_side_view`]: one frame of the crossing animation, a pure function of
 //!   the vehicle's geometry, its displacements q at that instant and the road.
 //! - [`coeffs`]: the bar chart of the Fourier coefficients (dragged in the page);
-//!   [`convergence`]: an optimizer run's best and mean objective per generation.
+//!   [`convergence`]: an optimizer run's best and mean objective per generation;
+//!   [`draw_calibration`]: a calibration's measured and fitted time histories.
 //!
 //! Text uses the backend's fonts: the browser's on a canvas; plotters' built-in size estimate
 //! and SVG `<text>` natively (no font files: the `ttf` feature is off).
@@ -27,6 +28,7 @@ use crate::profile::Profile;
 use crate::sim::{probe, Crossing};
 use crate::G;
 
+mod calibration;
 pub mod coeffs;
 pub mod convergence;
 mod history;
@@ -38,6 +40,7 @@ mod sweep;
 mod tests;
 mod xy;
 
+pub use calibration::*;
 pub use history::*;
 #[allow(unused_imports)]
 use legend::*;

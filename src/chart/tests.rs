@@ -451,3 +451,33 @@ fn a_long_legend_label_wraps_inside_a_narrow_chart() {
     let rest: Vec<_> = t.iter().filter(|s| whole.contains(s.as_str())).collect();
     assert!(rest.len() >= 2, "{rest:?}");
 }
+
+#[test]
+fn calibration_overlay_has_a_panel_per_channel_with_units_and_a_legend() {
+    use crate::calibrate::{CalibrationOverlay, Channel};
+    let t: Vec<f64> = (0..200).map(|i| i as f64 * 0.01).collect();
+    let wave: Vec<f64> = t.iter().map(|t| (6.0 * t).sin()).collect();
+    let o = CalibrationOverlay {
+        t_s: t.clone(),
+        channels: vec![Channel::Seat, Channel::Pitch],
+        measured: vec![wave.clone(), wave.clone()],
+        fitted: vec![wave.clone(), wave.clone()],
+        start: vec![wave.clone(), wave],
+        fitted_offset_s: 0.25,
+        start_offset_s: 0.3,
+    };
+    let out = svg(800, 600, |a| draw_calibration(a, &o, CAR).unwrap());
+    let t = texts(&out);
+    for want in [
+        "seat acc. (m/s²)",
+        "pitch acc. (rad/s²)",
+        "Seat acceleration: measured and fitted (seat_acc_ms2)",
+        "measured",
+        "fitted (offset 0.250 s)",
+        "start vehicle (offset 0.300 s)",
+        "time on the record's clock (s)",
+    ] {
+        assert!(t.iter().any(|s| s == want), "{want} missing from {t:?}");
+    }
+    assert!(out.contains("stroke-dasharray") || out.matches("<polyline").count() >= 6);
+}
