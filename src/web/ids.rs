@@ -21,3 +21,44 @@ pub const LENGTH: &str = "length";
 pub const OPTIMIZE: &str = "optimize";
 /// The verdict panel's section.
 pub const VERDICT: &str = "verdict";
+
+/// The calibrate section's lane picker.
+pub const CAL_LANE: &str = "cal-lane";
+/// The calibrate section's record box (CSV text).
+pub const CAL_TEXT: &str = "cal-text";
+/// The calibrate section's record upload.
+pub const CAL_FILE: &str = "cal-file";
+/// The calibrate section's hump picker.
+pub const CAL_HUMP: &str = "cal-hump";
+/// The calibrate section's speed, km/h.
+pub const CAL_SPEED: &str = "cal-speed";
+/// The calibrate section's free-parameter checkboxes' box (each `cal-free-KEY`).
+pub const CAL_FREE: &str = "cal-free";
+/// The calibrate section's generations.
+pub const CAL_GENERATIONS: &str = "cal-generations";
+/// The calibrate section's population.
+pub const CAL_POPULATION: &str = "cal-population";
+/// The calibrate section's polish iterations.
+pub const CAL_POLISH: &str = "cal-polish";
+/// The calibrate section's seed.
+pub const CAL_SEED: &str = "cal-seed";
+/// The calibrate section's Run button.
+pub const CAL_RUN: &str = "cal-run";
+/// The calibrate section's Stop button.
+pub const CAL_STOP: &str = "cal-stop";
+/// The calibrate section's progress bar.
+pub const CAL_PROGRESS: &str = "cal-progress";
+/// The calibrate section's status line.
+pub const CAL_STATUS: &str = "cal-status";
+/// The calibrate section's overlay chart (canvas).
+pub const CAL_CHART: &str = "cal-chart";
+/// The calibrate section's result (table, misfits, notes, the use button).
+pub const CAL_RESULT: &str = "cal-result";
+/// The calibrate section's parameter table body.
+pub const CAL_PARAMS_BODY: &str = "cal-params-body";
+/// The calibrate section's misfit line.
+pub const CAL_MISFIT: &str = "cal-misfit";
+/// The calibrate section's identifiability notes (a list).
+pub const CAL_NOTES: &str = "cal-notes";
+/// The calibrate section's "Use this vehicle" button.
+pub const CAL_USE: &str = "cal-use";

@@ -33,6 +33,7 @@ use crate::sim::unilateral::{Contact, TireFlights};
 use crate::sim::{probe, Crossing};
 
 mod bench;
+mod calibrate;
 mod compute;
 mod events;
 mod export;
@@ -41,6 +42,7 @@ mod persist;
 mod render;
 mod verdict;
 
+use calibrate::*;
 use compute::*;
 use events::*;
 use frame::*;
@@ -171,6 +173,8 @@ struct Page {
     tolerance: TolerancePanel,
     /// `now_ms()` of the last design change (the panel's tables wait for stillness).
     verdict_changed_ms: f64,
+    /// The calibrate section (section 5; its run in a worker of its own).
+    calibrate: CalibratePanel,
 }
 
 /// A persistent JS callback.
@@ -264,6 +268,7 @@ pub fn mount() -> Result<(), JsValue> {
     build_verdict_controls();
     wire();
     wire_tolerance();
+    wire_calibrate();
     observe_canvas_sizes()?;
     observe_views()?;
     with_app(|app| {
@@ -271,6 +276,7 @@ pub fn mount() -> Result<(), JsValue> {
         app.sync_controls();
         app.sync_verdict_controls();
         app.build_vehicle_editors();
+        app.build_calibrate_free();
         app.compute_and_draw();
     });
     message(&note);
@@ -363,6 +369,7 @@ impl Page {
             verdict_lanes: [None, None],
             verdict_html: Default::default(),
             tolerance: TolerancePanel::default(),
+            calibrate: CalibratePanel::default(),
             verdict_changed_ms: f64::NEG_INFINITY,
         })
     }

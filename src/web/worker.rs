@@ -29,7 +29,16 @@
 //! StopTolerance { epoch }          ───▶  drops the run after the slice it is in
 //! ```
 //!
-//! YieldToInput pauses it as it pauses an optimizer run.
+//! The calibrate section's run (issue 13) goes to a third worker, for the same reason:
+//!
+//! ```text
+//! Calibrate { epoch, job }         ───▶  checks the job, steps it in slices of SLICE_MS
+//!                                  ◀───  CalibrationProgress { epoch, progress } every SNAPSHOT_MS
+//!                                  ◀───  CalibrationDone { epoch, report }   (or CalibrationFailed)
+//! StopCalibration { epoch }        ───▶  drops the run after the step it is in
+//! ```
+//!
+//! YieldToInput pauses them as it pauses an optimizer run.
 //!
 //! A run is the panel's [`SliceRunner`], state and all, so a snapshot is a complete run: the
 //! page shows it, "use this design" reads its best, and Resume posts it back as the next `Run`
@@ -53,6 +62,9 @@ use web_sys::{
     WorkerOptions, WorkerType,
 };
 
+use crate::calibrate::{
+    CalibrationJob, CalibrationProgress, CalibrationReport, CalibrationStepper,
+};
 use crate::design::verdict::{ToleranceJob, ToleranceStepper};
 use crate::design::Vehicles;
 use crate::metrics::Evaluator;
@@ -96,6 +108,18 @@ pub enum ToWorker {
     },
     /// Drop tolerance run `epoch` after the current slice (nothing more is posted for it).
     StopTolerance {
+        /// The run to drop.
+        epoch: u32,
+    },
+    /// Start the calibration `job` (replaces any the worker has).
+    Calibrate {
+        /// Tag of this run, echoed in its messages.
+        epoch: u32,
+        /// What the run depends on.
+        job: Box<CalibrationJob>,
+    },
+    /// Drop calibration `epoch` after the current step (nothing more is posted for it).
+    StopCalibration {
         /// The run to drop.
         epoch: u32,
     },
@@ -147,6 +171,27 @@ pub enum FromWorker {
         /// Why.
         message: String,
     },
+    /// Calibration `epoch`: where it is, with the overlay's histories.
+    CalibrationProgress {
+        /// The run's tag.
+        epoch: u32,
+        /// Phase, step, misfits, the best vehicle and the chart's data.
+        progress: Box<CalibrationProgress>,
+    },
+    /// Calibration `epoch` is finished: its report.
+    CalibrationDone {
+        /// The run's tag.
+        epoch: u32,
+        /// The calibrated vehicle, the fitted parameters, the identifiability.
+        report: Box<CalibrationReport>,
+    },
+    /// Calibration `epoch` was refused or failed (why; nothing more comes for it).
+    CalibrationFailed {
+        /// The run's tag.
+        epoch: u32,
+        /// Why.
+        message: String,
+    },
 }
 
 /// A message as the JS value posted (serde-wasm-bindgen, 64- and 128-bit integers as `BigInt`).
@@ -180,6 +225,17 @@ struct WorkerTolerance {
     stepper: ToleranceStepper,
     /// `now_ms()` of the last progress posted.
     posted_ms: f64,
+}
+
+struct WorkerCalibration {
+    epoch: u32,
+    stepper: CalibrationStepper,
+    /// `now_ms()` of the last progress posted.
+    posted_ms: f64,
+}
+
+thread_local! {
+    static CALIBRATION: RefCell<Option<WorkerCalibration>> = const { RefCell::new(None) };
 }
 
 thread_local! {
@@ -315,6 +371,13 @@ fn on_request(request: ToWorker) {
                 *t = None;
             }
         }),
+        ToWorker::Calibrate { epoch, job } => on_calibrate(epoch, &job),
+        ToWorker::StopCalibration { epoch } => CALIBRATION.with(|c| {
+            let mut c = c.borrow_mut();
+            if c.as_ref().is_some_and(|run| run.epoch == epoch) {
+                *c = None;
+            }
+        }),
         ToWorker::YieldToInput { ms } => {
             PAUSED_UNTIL.with(|p| p.set(p.get().max(now_ms() + ms.clamp(0.0, 1000.0))));
         }
@@ -389,11 +452,95 @@ fn tolerance_slice(paused: bool) -> bool {
     })
 }
 
+/// Starts calibration `epoch` (its first progress at once: the start vehicle's histories).
+fn on_calibrate(epoch: u32, job: &CalibrationJob) {
+    let started = CalibrationStepper::new(job).and_then(|mut stepper| {
+        let progress = stepper.progress()?;
+        Ok((stepper, progress))
+    });
+    match started {
+        Ok((stepper, progress)) => {
+            post(&FromWorker::CalibrationProgress {
+                epoch,
+                progress: Box::new(progress),
+            });
+            CALIBRATION.with(|c| {
+                *c.borrow_mut() = Some(WorkerCalibration {
+                    epoch,
+                    stepper,
+                    posted_ms: now_ms(),
+                })
+            });
+            ping();
+        }
+        Err(message) => {
+            CALIBRATION.with(|c| *c.borrow_mut() = None);
+            post(&FromWorker::CalibrationFailed { epoch, message });
+        }
+    }
+}
+
+/// One slice of the calibration (unless the user is busy), progress when due, the report at
+/// the end; whether it goes on.
+fn calibration_slice(paused: bool) -> bool {
+    CALIBRATION.with(|c| {
+        let mut guard = c.borrow_mut();
+        let Some(run) = guard.as_mut() else {
+            return false;
+        };
+        if paused {
+            return true;
+        }
+        let stepped = run.stepper.step(SLICE_MS, &mut now_ms);
+        let now = now_ms();
+        let finished = run.stepper.finished();
+        let progress = stepped.and_then(|()| {
+            if finished || now - run.posted_ms >= SNAPSHOT_MS {
+                run.posted_ms = now;
+                run.stepper.progress().map(Some)
+            } else {
+                Ok(None)
+            }
+        });
+        match progress {
+            Err(message) => {
+                post(&FromWorker::CalibrationFailed {
+                    epoch: run.epoch,
+                    message,
+                });
+                *guard = None;
+                return false;
+            }
+            Ok(Some(p)) => post(&FromWorker::CalibrationProgress {
+                epoch: run.epoch,
+                progress: Box::new(p),
+            }),
+            Ok(None) => {}
+        }
+        if !finished {
+            return true;
+        }
+        match run.stepper.report() {
+            Ok(report) => post(&FromWorker::CalibrationDone {
+                epoch: run.epoch,
+                report: Box::new(report),
+            }),
+            Err(message) => post(&FromWorker::CalibrationFailed {
+                epoch: run.epoch,
+                message,
+            }),
+        }
+        *guard = None;
+        false
+    })
+}
+
 /// One slice of each run (unless the user is busy), a snapshot when one is due, and the next
 /// slice queued while a run goes on.
 fn chunk() {
     let paused_for = PAUSED_UNTIL.with(std::cell::Cell::get) - now_ms();
     let tolerance = tolerance_slice(paused_for > 0.0);
+    let calibration = calibration_slice(paused_for > 0.0);
     let run = RUN.with(|r| {
         let mut guard = r.borrow_mut();
         let Some(run) = guard.as_mut() else {
@@ -417,7 +564,7 @@ fn chunk() {
         }
         running
     });
-    if !(run || tolerance) {
+    if !(run || tolerance || calibration) {
         return;
     }
     if paused_for > 0.0 {

@@ -29,6 +29,7 @@ use crate::say;
 use crate::support::{Browser, Step, MAX_WAIT};
 
 mod a11y;
+mod calibrate;
 mod csp;
 mod hostile;
 mod reentry;
@@ -182,6 +183,15 @@ impl Run<'_> {
             "the construction tolerance runs in its worker with progress, is cancelled by an \
              edit, gives P5/P50/P95 and pass rates, and is marked stale after an edit",
             tolerance,
+        )
+        .await;
+        let calibrate = self.calibrate_section().await;
+        self.record(
+            "the calibrate section: a CSV without t_s is refused with the core's message and the \
+             text kept; a synthetic record runs in its worker with progress, draws the overlay \
+             and the before/after table, and \"Use this vehicle\" puts the fitted k_sf into the \
+             first lane",
+            calibrate,
         )
         .await;
         let reentry = self.reentrant_input_is_kept().await;

@@ -874,6 +874,7 @@ impl Page {
         self.show_modes(k);
         self.sync_lanes();
         self.changed();
+        self.calibration_lane_changed(k);
         Ok(())
     }
 
@@ -1064,6 +1065,8 @@ impl Page {
                 self.refs_stale = true;
                 self.rebuild_sliders();
                 self.build_vehicle_editors();
+                self.calibration_lane_changed(0);
+                self.calibration_lane_changed(1);
                 self.sync_verdict_controls();
                 self.changed();
             }
