@@ -475,7 +475,8 @@ fn calibration_overlay_has_a_panel_per_channel_with_units_and_a_legend() {
         "measured",
         "fitted (offset 0.250 s)",
         "start vehicle (offset 0.300 s)",
-        "time on the record's clock (s)",
+        // SVG text escapes the apostrophe.
+        "time on the record&apos;s clock (s)",
     ] {
         assert!(t.iter().any(|s| s == want), "{want} missing from {t:?}");
     }
