@@ -190,7 +190,7 @@ impl Run<'_> {
             "the calibrate section: a CSV without t_s is refused with the core's message and the \
              text kept; a synthetic record runs in its worker with progress, draws the overlay \
              and the before/after table, and \"Use this vehicle\" puts the fitted k_sf into the \
-             first lane",
+             first lane; an edit of the lane cancels a run",
             calibrate,
         )
         .await;

@@ -2,7 +2,8 @@
 //! the core's message and the text stays; a synthetic record (the car with k_sf 21 000 N/m,
 //! simulated by the library here, natively) fitted for k_sf alone in a short run shows its
 //! progress in the worker, the overlay chart, the before/after table, and "Use this vehicle"
-//! puts the fitted k_sf into the first lane's editor. With `HUMP_E2E_CAL_BENCH=1` a run with
+//! puts the fitted k_sf into the first lane's editor; a long run is cancelled by an edit of
+//! the lane's k_sf. With `HUMP_E2E_CAL_BENCH=1` a run with
 //! the default settings (40 generations of 20, polish 150) for k_sf and c_sf, as the first
 //! calibration of `benches/calibrate.rs`, is timed as well.
 
@@ -164,6 +165,32 @@ impl Run<'_> {
         let title = self.text("lane0-title").await?;
         if !title.starts_with("edited") {
             problems.push(format!("lane0-title after use: {title:?}"));
+        }
+        // A long run is cancelled by an edit of its lane's vehicle.
+        self.set_value("cal-generations", "40", &["change"]).await?;
+        self.click("cal-run").await?;
+        b.wait_until(
+            "the long run to start",
+            "return /^Running in a worker: generation/\
+               .test(document.getElementById('cal-status').textContent);",
+            vec![],
+            MAX_WAIT,
+        )
+        .await?;
+        self.set_value("lane0-k_sf", "18000", &["change"]).await?;
+        match b
+            .wait_until(
+                "the run to be cancelled by the lane's edit",
+                "const s = document.getElementById('cal-status').textContent;\
+                 return /^Cancelled: the first vehicle changed at generation [0-9]+ of 40/.test(s)\
+                   && document.getElementById('cal-stop').disabled ? s : null;",
+                vec![],
+                MAX_WAIT,
+            )
+            .await
+        {
+            Ok(v) => say(&format!("e2e:       {v}")),
+            Err(e) => problems.push(e),
         }
         if std::env::var_os("HUMP_E2E_CAL_BENCH").is_some() {
             self.time_default_calibration(&csv).await?;
