@@ -60,6 +60,9 @@ def main():
                 time.sleep(0.25)
             raise SystemExit(f"timed out: {script}")
         req(base, "POST", s + "/url", {"url": f"http://127.0.0.1:{port}/"})
+        wait("return document.body.dataset.ready === 'true' ? 1 : null")
+        # The verdict's tables fill when the panel is near the viewport.
+        js("document.getElementById('verdict').scrollIntoView();")
         wait("return document.getElementById('verdict-rules-body') && document.querySelectorAll('#verdict-rules-body tr').length > 0 ? 1 : null")
         if mode == "print":
             js("document.getElementById('verdict').scrollIntoView();")

@@ -282,6 +282,14 @@ fn synthetic_record_recovers_the_front_suspension_and_its_offset() {
         .map(|x| x.as_str().unwrap())
         .collect();
     assert_eq!(not_pinned, vec!["h_gc"]);
+    // A record the fit reproduces gets no warning about it.
+    let warnings = array(&v, "warnings");
+    assert!(
+        !warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("does not reproduce")),
+        "{warnings:?}"
+    );
     // The written vehicle is a --vehicle file.
     let modes = ok_json(&["modes", "--vehicle", path_str(&out_file), "--json"]);
     assert!(modes.is_object(), "{modes}");
@@ -535,4 +543,54 @@ fn the_paper_vehicles_brake_and_accelerate_as_their_classes() {
     use hump::verdict::delay::class_of;
     assert_eq!(class_of("paper-truck").class, class_of("truck").class);
     assert_eq!(class_of("paper-car").class, class_of("car").class);
+}
+
+/// The record of a crossing of the standard hump fitted as if it had crossed the Case I hump:
+/// no vehicle reproduces it, and the report says so (text and JSON), as it says which
+/// parameter ended at a bound.
+#[test]
+fn a_record_fitted_over_the_wrong_hump_is_flagged() {
+    let csv = synthetic_record(&car(), "standard", 30.0, 0.5, 0.0, 0.02);
+    let file = temp_file("wrong-hump.csv", &csv);
+    let args = [
+        "calibrate",
+        "--vehicle",
+        "car",
+        "--free",
+        "k_sf,c_sf",
+        "--measured",
+        path_str(&file),
+        "--profile",
+        "case1",
+        "--speed",
+        "30",
+        "--population",
+        "8",
+        "--generations",
+        "4",
+        "--polish",
+        "20",
+        "--threads",
+        "2",
+    ];
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v = ok_json(&with_json);
+    let nrmse = num(&array(&v, "targets")[0]["fitted"]["nrmse"]);
+    assert!(nrmse > hump::calibrate::POOR_FIT_NRMSE, "nrmse {nrmse}");
+    let warnings: Vec<&str> = array(&v, "warnings")
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("does not reproduce") && w.contains("crossed case1 at 30 km/h")),
+        "{warnings:?}"
+    );
+    let text = ok(&args);
+    assert!(
+        text.contains("Warnings:\n- The fit does not reproduce"),
+        "{text}"
+    );
 }

@@ -276,7 +276,17 @@ pub struct CalibrationReport {
     pub parameters: Vec<ParameterFit>,
     /// Identifiability at the optimum.
     pub identifiability: Identifiability,
+    /// What should stop an engineer from using the vehicle as it is: a record the fit does
+    /// not reproduce (NRMSE above [`POOR_FIT_NRMSE`]), a parameter that ended at a bound.
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
+
+/// A record fitted with a normalised RMS error above this is not reproduced by the model
+/// with the free parameters given: a noisy but well-fitted record of a crossing is at a few
+/// per cent (an accelerometer's noise and the road's texture), one fitted over the wrong
+/// hump or speed at 30–80 %.
+pub const POOR_FIT_NRMSE: f64 = 0.2;
 
 /// One free parameter after the fit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -674,7 +684,7 @@ impl Calibration {
             .collect();
         let offsets: Vec<f64> = fit.offsets.iter().flatten().copied().collect();
         let (sens, ident) = self.identifiability(x, &offsets, &fit.residuals)?;
-        let parameters = self
+        let parameters: Vec<ParameterFit> = self
             .free
             .iter()
             .zip(x)
@@ -687,12 +697,54 @@ impl Calibration {
                 pinned: s >= PINNED_THRESHOLD && null_share < 0.01,
             })
             .collect();
+        let mut warnings = Vec::new();
+        for (t, fitted) in self.targets.iter().zip(&fit.fitted) {
+            let nrmse = fitted.get("nrmse").and_then(Value::as_f64);
+            if let (
+                TargetKind::Measured {
+                    name,
+                    kmh,
+                    profile_name,
+                    ..
+                },
+                Some(e),
+            ) = (&t.kind, nrmse)
+            {
+                if e > POOR_FIT_NRMSE {
+                    warnings.push(format!(
+                        "The fit does not reproduce {name}: its RMS error is {:.0} % of the \
+                         record's RMS (above {:.0} %). Check that the record crossed {profile_name} \
+                         at {kmh} km/h and that its channels are what their columns say, or free \
+                         other parameters, before using this vehicle.",
+                        100.0 * e,
+                        100.0 * POOR_FIT_NRMSE
+                    ));
+                }
+            }
+        }
+        for p in parameters.iter().filter(|p| p.at_bound) {
+            let which = if (p.fitted - p.free.lo).abs() <= (p.fitted - p.free.hi).abs() {
+                ("lower", p.free.lo)
+            } else {
+                ("upper", p.free.hi)
+            };
+            warnings.push(format!(
+                "{} ended at its {} bound ({} {}): the best fit may lie beyond it. Widen the \
+                 bound if a value beyond it is physical, or look for what else the targets \
+                 ask of it.",
+                p.free.key,
+                which.0,
+                significant(which.1, 5),
+                p.free.unit
+            ));
+        }
         Ok(CalibrationReport {
             vehicle,
             targets,
             misfit,
             parameters,
             identifiability: ident,
+            warnings,
         })
     }
 
@@ -1016,6 +1068,15 @@ fn record_search_work(record: &Record, span_s: f64, settle_s: f64) -> f64 {
     let offsets = ((record.duration_s() - span_s).max(0.0) / dt.max(0.004)).min(100_000.0) + 1.0;
     let window = ((span_s + 2.0 * settle_s) / dt).min(record.t_s.len() as f64);
     offsets * window * record.channels.len() as f64
+}
+
+/// `v` to `digits` significant digits (no exponent: a parameter's value in its unit).
+fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.decimals$}")
 }
 
 /// Each channel's running sum of squares: element i is the sum over the first i samples.

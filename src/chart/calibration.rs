@@ -40,6 +40,18 @@ fn channel_name(c: Channel) -> &'static str {
 /// the start vehicle (grey, dashed).
 pub fn calibration_charts(overlay: &CalibrationOverlay, color: RGBColor) -> Vec<XyChart> {
     let o = overlay;
+    // A logger's clock (epoch seconds, say) would make every tick label ten digits long: the
+    // axis then counts from the record's first sample, and its label says where that is.
+    let t0 = match o.t_s.first() {
+        Some(&t) if t.abs() >= 1000.0 => t,
+        _ => 0.0,
+    };
+    let t: Vec<f64> = o.t_s.iter().map(|x| x - t0).collect();
+    let x_label = if t0 == 0.0 {
+        "time on the record's clock (s)".to_string()
+    } else {
+        format!("time on the record's clock − {} (s)", seconds(t0))
+    };
     o.channels
         .iter()
         .enumerate()
@@ -47,8 +59,11 @@ pub fn calibration_charts(overlay: &CalibrationOverlay, color: RGBColor) -> Vec<
             let mut series = Vec::new();
             if let Some(s) = o.start.get(i) {
                 series.push(Series {
-                    label: format!("start vehicle (offset {} s)", seconds(o.start_offset_s)),
-                    x: o.t_s.clone(),
+                    label: format!(
+                        "start vehicle (hump at {} s)",
+                        seconds(o.start_offset_s - t0)
+                    ),
+                    x: t.clone(),
                     y: s.clone(),
                     color: REFERENCE,
                     stroke: Stroke::Dashed(1),
@@ -57,7 +72,7 @@ pub fn calibration_charts(overlay: &CalibrationOverlay, color: RGBColor) -> Vec<
             if let Some(m) = o.measured.get(i) {
                 series.push(Series {
                     label: "measured".into(),
-                    x: o.t_s.clone(),
+                    x: t.clone(),
                     y: m.clone(),
                     // Wide and light, so that a close fit drawn over it leaves it visible.
                     color: lighten(MEASURED, 0.25),
@@ -66,8 +81,8 @@ pub fn calibration_charts(overlay: &CalibrationOverlay, color: RGBColor) -> Vec<
             }
             if let Some(f) = o.fitted.get(i) {
                 series.push(Series {
-                    label: format!("fitted (offset {} s)", seconds(o.fitted_offset_s)),
-                    x: o.t_s.clone(),
+                    label: format!("fitted (hump at {} s)", seconds(o.fitted_offset_s - t0)),
+                    x: t.clone(),
                     y: f.clone(),
                     color,
                     stroke: Stroke::Solid(2),
@@ -77,14 +92,14 @@ pub fn calibration_charts(overlay: &CalibrationOverlay, color: RGBColor) -> Vec<
             let span = (hi - lo).max(1e-9);
             XyChart {
                 title: format!("{}: measured and fitted ({})", channel_name(c), c.column()),
-                x_label: "time on the record's clock (s)".into(),
+                x_label: x_label.clone(),
                 y_label: channel_label(c).into(),
                 x_range: None,
                 // Headroom on top for the legend.
                 y_range: Some((lo - 0.08 * span, hi + 0.45 * span)),
                 series,
                 markers: Vec::new(),
-                vlines: vec![(o.fitted_offset_s, color, String::new())],
+                vlines: vec![(o.fitted_offset_s - t0, color, String::new())],
             }
         })
         .collect()

@@ -473,12 +473,31 @@ fn calibration_overlay_has_a_panel_per_channel_with_units_and_a_legend() {
         "pitch acc. (rad/s²)",
         "Seat acceleration: measured and fitted (seat_acc_ms2)",
         "measured",
-        "fitted (offset 0.250 s)",
-        "start vehicle (offset 0.300 s)",
+        "fitted (hump at 0.250 s)",
+        "start vehicle (hump at 0.300 s)",
         // SVG text escapes the apostrophe.
         "time on the record&apos;s clock (s)",
     ] {
         assert!(t.iter().any(|s| s == want), "{want} missing from {t:?}");
     }
     assert!(out.contains("stroke-dasharray") || out.matches("<polyline").count() >= 6);
+    // A logger's epoch clock: the axis counts from the first sample and says from where.
+    let epoch = CalibrationOverlay {
+        t_s: o.t_s.iter().map(|t| t + 1_766_350_000.0).collect(),
+        fitted_offset_s: 1_766_350_000.25,
+        start_offset_s: 1_766_350_000.3,
+        ..o
+    };
+    let out = svg(800, 600, |a| draw_calibration(a, &epoch, CAR).unwrap());
+    let t = texts(&out);
+    for want in [
+        "fitted (hump at 0.250 s)",
+        "time on the record&apos;s clock − 1766350000.000 (s)",
+    ] {
+        assert!(t.iter().any(|s| s == want), "{want} missing from {t:?}");
+    }
+    assert!(
+        !t.iter().any(|s| s.starts_with("17663")),
+        "an epoch tick label: {t:?}"
+    );
 }

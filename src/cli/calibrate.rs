@@ -107,7 +107,7 @@ pub struct CalibrateArgs {
     #[arg(long, value_name = "FILE")]
     output: Option<String>,
     /// One JSON object: `vehicle`, `targets` (each `kind`, `measured`, `fitted`), `misfit`,
-    /// `parameters`, `identifiability`.
+    /// `parameters`, `identifiability`, `warnings`.
     #[arg(long)]
     json: bool,
 }
@@ -387,6 +387,12 @@ fn text(
     }
     for s in &id.statements {
         writeln!(out, "- {s}")?;
+    }
+    if !r.warnings.is_empty() {
+        writeln!(out, "\nWarnings:")?;
+        for w in &r.warnings {
+            writeln!(out, "- {w}")?;
+        }
     }
     match &args.output {
         Some(path) => writeln!(out, "\nCalibrated vehicle written to {path}.")?,

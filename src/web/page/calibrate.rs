@@ -623,18 +623,24 @@ impl Page {
                 job.settings.polish_iterations,
             ),
         );
-        let notes: String = r
-            .identifiability
-            .statements
+        let mut notes: String = r
+            .warnings
             .iter()
-            .map(|s| format!("<li>{}</li>", dom::escape(s)))
+            .map(|s| {
+                format!(
+                    "<li class=\"warn\"><strong>Warning:</strong> {}</li>",
+                    dom::escape(s)
+                )
+            })
             .collect();
+        if r.identifiability.statements.is_empty() {
+            notes.push_str("<li>Every free parameter is pinned down by the record.</li>");
+        }
+        for s in &r.identifiability.statements {
+            notes.push_str(&format!("<li>{}</li>", dom::escape(s)));
+        }
         if let Some(b) = by_id::<Element>(ids::CAL_NOTES) {
-            b.set_inner_html(if notes.is_empty() {
-                "<li>Every free parameter is pinned down by the record.</li>"
-            } else {
-                &notes
-            });
+            b.set_inner_html(&notes);
         }
         set_hidden(ids::CAL_RESULT, false);
     }
