@@ -147,6 +147,43 @@ pub fn listen_id(id: &str, event: &str, f: impl Fn(web_sys::Event) + 'static) {
     }
 }
 
+/// Holds the text box `id` to `limit` characters. A paste or drop that would exceed it is
+/// refused in `beforeinput`, before the browser inserts it (laying out ten million characters
+/// freezes the page for tens of seconds); text that got in another way (a script, a form
+/// restore) is emptied in `input`. `refused(characters, what happened)` tells the user.
+pub fn bound_text_box(id: &'static str, limit: crate::bounds::Bound, refused: fn(f64, &str)) {
+    listen_id(id, "beforeinput", move |e| {
+        let Some(ie) = e.dyn_ref::<web_sys::InputEvent>() else {
+            return;
+        };
+        let incoming = ie
+            .data()
+            .map(|d| d.encode_utf16().count())
+            .or_else(|| {
+                ie.data_transfer()
+                    .and_then(|dt| dt.get_data("text/plain").ok())
+                    .map(|d| d.encode_utf16().count())
+            })
+            .unwrap_or(0);
+        let current = by_id::<web_sys::HtmlTextAreaElement>(id).map_or(0, |t| t.text_length());
+        let total = f64::from(current) + incoming as f64;
+        if !limit.contains(total) {
+            e.prevent_default();
+            refused(total, "nothing was pasted; the box is as it was");
+        }
+    });
+    listen_id(id, "input", move |_| {
+        let Some(t) = by_id::<web_sys::HtmlTextAreaElement>(id) else {
+            return;
+        };
+        let n = f64::from(t.text_length());
+        if !limit.contains(n) {
+            t.set_value("");
+            refused(n, "the box was emptied");
+        }
+    });
+}
+
 /// Offers `data` as a file download.
 pub fn download_text(name: &str, mime: &str, data: &str) -> Result<(), JsValue> {
     let parts = js_sys::Array::of1(&JsValue::from_str(data));

@@ -133,42 +133,13 @@ pub(super) fn wire_calibrate() {
     });
     // A paste or drop too large for the box is refused before the browser inserts it, as the
     // readings box does; text that got in another way is taken out again.
-    dom::listen_id(ids::CAL_TEXT, "beforeinput", |e| {
-        let Some(ie) = e.dyn_ref::<web_sys::InputEvent>() else {
-            return;
-        };
-        let incoming = ie
-            .data()
-            .map(|d| d.encode_utf16().count())
-            .or_else(|| {
-                ie.data_transfer()
-                    .and_then(|dt| dt.get_data("text/plain").ok())
-                    .map(|d| d.encode_utf16().count())
-            })
-            .unwrap_or(0);
-        let current = by_id::<HtmlTextAreaElement>(ids::CAL_TEXT).map_or(0, |t| t.text_length());
-        let total = f64::from(current) + incoming as f64;
-        if !crate::bounds::RECORD_TEXT_CHARS.contains(total) {
-            e.prevent_default();
-            set_text(
-                ids::CAL_STATUS,
-                &record_text_refused(total, "nothing was pasted; the box is as it was"),
-            );
-        }
-    });
-    dom::listen_id(ids::CAL_TEXT, "input", |_| {
-        let Some(t) = by_id::<HtmlTextAreaElement>(ids::CAL_TEXT) else {
-            return;
-        };
-        let n = f64::from(t.text_length());
-        if !crate::bounds::RECORD_TEXT_CHARS.contains(n) {
-            t.set_value("");
-            set_text(
-                ids::CAL_STATUS,
-                &record_text_refused(n, "the box was emptied"),
-            );
-        }
-    });
+    dom::bound_text_box(
+        ids::CAL_TEXT,
+        crate::bounds::RECORD_TEXT_CHARS,
+        |n, what| {
+            set_text(ids::CAL_STATUS, &record_text_refused(n, what));
+        },
+    );
     if let Some(doc) = dom::document() {
         dom::listen(&doc, "input", |_| {
             with_app(|app| app.calibration_yield());
@@ -184,6 +155,19 @@ pub(super) fn wire_calibrate() {
 }
 
 impl Page {
+    /// The free-parameter keys whose boxes are ticked.
+    fn ticked_keys(&self) -> Vec<String> {
+        self.calibrate
+            .free_keys
+            .iter()
+            .filter(|key| {
+                by_id::<HtmlInputElement>(&format!("{}-{key}", ids::CAL_FREE))
+                    .is_some_and(|c| c.checked())
+            })
+            .cloned()
+            .collect()
+    }
+
     /// The lane the section calibrates.
     fn calibrate_lane(&self) -> usize {
         match dom::select_value(ids::CAL_LANE).as_deref() {
@@ -207,16 +191,7 @@ impl Page {
             return;
         }
         let first = self.calibrate.free_keys.is_empty();
-        let ticked: Vec<String> = self
-            .calibrate
-            .free_keys
-            .iter()
-            .filter(|key| {
-                by_id::<HtmlInputElement>(&format!("{}-{key}", ids::CAL_FREE))
-                    .is_some_and(|c| c.checked())
-            })
-            .cloned()
-            .collect();
+        let ticked: Vec<String> = self.ticked_keys();
         let Some(box_) = by_id::<Element>(ids::CAL_FREE) else {
             return;
         };
@@ -265,16 +240,7 @@ impl Page {
             )
         };
         let kmh = dom::number(ids::CAL_SPEED, "speed (km/h)")?;
-        let free: Vec<String> = self
-            .calibrate
-            .free_keys
-            .iter()
-            .filter(|key| {
-                by_id::<HtmlInputElement>(&format!("{}-{key}", ids::CAL_FREE))
-                    .is_some_and(|c| c.checked())
-            })
-            .cloned()
-            .collect();
+        let free: Vec<String> = self.ticked_keys();
         if free.is_empty() {
             return Err("Tick at least one free parameter.".into());
         }

@@ -139,38 +139,8 @@ pub(super) fn wire() {
     // A paste or drop too large for the readings box is refused before the browser inserts it
     // (laying out ten million characters freezes the page for tens of seconds); text that got
     // in another way (a script, a form restore) is taken out again at once.
-    dom::listen_id("gauge-text", "beforeinput", |e| {
-        let Some(ie) = e.dyn_ref::<web_sys::InputEvent>() else {
-            return;
-        };
-        let incoming = ie
-            .data()
-            .map(|d| d.encode_utf16().count())
-            .or_else(|| {
-                ie.data_transfer()
-                    .and_then(|dt| dt.get_data("text/plain").ok())
-                    .map(|d| d.encode_utf16().count())
-            })
-            .unwrap_or(0);
-        let current = by_id::<HtmlTextAreaElement>("gauge-text").map_or(0, |t| t.text_length());
-        let total = f64::from(current) + incoming as f64;
-        if !crate::bounds::GAUGE_TEXT_CHARS.contains(total) {
-            e.prevent_default();
-            message(&gauge_text_refused(
-                total,
-                "nothing was pasted; the box is as it was",
-            ));
-        }
-    });
-    dom::listen_id("gauge-text", "input", |_| {
-        let Some(t) = by_id::<HtmlTextAreaElement>("gauge-text") else {
-            return;
-        };
-        let n = f64::from(t.text_length());
-        if !crate::bounds::GAUGE_TEXT_CHARS.contains(n) {
-            t.set_value("");
-            message(&gauge_text_refused(n, "the box was emptied"));
-        }
+    dom::bound_text_box("gauge-text", crate::bounds::GAUGE_TEXT_CHARS, |n, what| {
+        message(&gauge_text_refused(n, what));
     });
     dom::listen_id("gauge-apply", "click", |_| {
         on_app(move |app| app.on_gauge_apply());
