@@ -16,6 +16,7 @@
 //!
 //! Files: `xy.rs` (the line chart and its drawing), `legend.rs` (legends that hide no data),
 //! `profile.rs`, `sweep.rs` and `history.rs` (the builders), `side.rs` (the side view),
+//! `polyline.rs` (the exact reduction of a pixel polyline, which the page's canvas backend strokes),
 //! `coeffs.rs`, `convergence.rs`; this file holds the colours, the error and what they share.
 
 use std::fmt;
@@ -33,6 +34,7 @@ pub mod coeffs;
 pub mod convergence;
 mod history;
 mod legend;
+pub mod polyline;
 mod profile;
 mod side;
 mod sweep;

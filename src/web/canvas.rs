@@ -12,6 +12,10 @@
 //! - **One stroke per run of lines.** Consecutive opaque lines and paths of one style (the
 //!   dashes of a dashed series) go into one canvas path, stroked once when the style changes or
 //!   anything else is drawn, so the z-order is kept.
+//! - **Only the vertices a line needs.** A path's points (whole pixels) go through
+//!   [`crate::chart::polyline`]'s exact reduction: repeats and points that continue a straight
+//!   segment are left out, so a history of thousands of samples is stroked as the same line
+//!   with a fifth of the vertices (and of the calls into the browser).
 //! - **Grid lines are rectangles.** A horizontal or vertical line is filled as the rectangle
 //!   its stroke covers: the same pixels, a fraction of the raster time in a software canvas.
 
@@ -25,6 +29,8 @@ use plotters_backend::{
 };
 use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlElement};
+
+use crate::chart::polyline;
 
 /// Remembered text sizes: (CSS font, text) → (width, height) px. Cleared when it grows past
 /// [`TEXT_CACHE_MAX`] entries (tick labels of changing ranges keep adding new strings).
@@ -123,6 +129,8 @@ pub struct FastCanvas {
     state: State,
     /// Style (CSS colour, width) of the path being collected, if one is open.
     open: Option<(String, u32)>,
+    /// The reduced points of the path or polygon being drawn (kept to reuse its allocation).
+    points: Vec<BackendCoord>,
 }
 
 impl FastCanvas {
@@ -138,6 +146,7 @@ impl FastCanvas {
             ctx,
             state: State::default(),
             open: None,
+            points: Vec::new(),
         })
     }
 
@@ -309,8 +318,13 @@ impl DrawingBackend for FastCanvas {
         if color.alpha == 0.0 {
             return Ok(());
         }
-        let mut path = path.into_iter();
-        let Some(start) = path.next() else {
+        let mut points = std::mem::take(&mut self.points);
+        points.clear();
+        for p in path {
+            polyline::push_reduced(&mut points, p);
+        }
+        let Some((start, rest)) = points.split_first() else {
+            self.points = points;
             return Ok(());
         };
         let width = style.stroke_width();
@@ -320,9 +334,10 @@ impl DrawingBackend for FastCanvas {
             self.ctx.begin_path();
         }
         self.ctx.move_to(f64::from(start.0), f64::from(start.1));
-        for p in path {
+        for p in rest {
             self.ctx.line_to(f64::from(p.0), f64::from(p.1));
         }
+        self.points = points;
         if !joined {
             self.ctx.stroke();
         }
@@ -339,16 +354,21 @@ impl DrawingBackend for FastCanvas {
             return Ok(());
         }
         self.flush();
-        let mut vert = vert.into_iter();
+        let mut points = std::mem::take(&mut self.points);
+        points.clear();
+        for p in vert {
+            polyline::push_reduced(&mut points, p);
+        }
         self.ctx.begin_path();
-        if let Some(start) = vert.next() {
+        if let Some((start, rest)) = points.split_first() {
             self.set_fill(&css(color));
             self.ctx.move_to(f64::from(start.0), f64::from(start.1));
-            for p in vert {
+            for p in rest {
                 self.ctx.line_to(f64::from(p.0), f64::from(p.1));
             }
             self.ctx.close_path();
         }
+        self.points = points;
         self.ctx.fill();
         Ok(())
     }
