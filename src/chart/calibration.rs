@@ -100,6 +100,7 @@ pub fn calibration_charts(overlay: &CalibrationOverlay, color: RGBColor) -> Vec<
                 series,
                 markers: Vec::new(),
                 vlines: vec![(o.fitted_offset_s - t0, color, String::new())],
+                fine_grid: true,
             }
         })
         .collect()

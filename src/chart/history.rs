@@ -108,5 +108,6 @@ pub fn history_chart(
         vlines: cursor_s
             .map(|c| vec![(c, ALARM, String::new())])
             .unwrap_or_default(),
+        fine_grid: false,
     }
 }

@@ -111,5 +111,6 @@ pub fn profile_chart(design: &Profile, overlays: &ProfileOverlays) -> XyChart {
         series,
         markers,
         vlines: Vec::new(),
+        fine_grid: true,
     }
 }

@@ -232,5 +232,6 @@ pub fn sweep_chart(figure: Figure, lines: &[SweepLine<'_>], desired: Option<Desi
         series,
         markers,
         vlines,
+        fine_grid: true,
     }
 }

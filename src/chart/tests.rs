@@ -389,6 +389,7 @@ fn chart_of(series: Vec<Series>) -> XyChart {
         series,
         markers: Vec::new(),
         vlines: Vec::new(),
+        fine_grid: true,
     }
 }
 

@@ -65,6 +65,11 @@ pub struct XyChart {
     pub markers: Vec<Marker>,
     /// Vertical lines (x, colour, label).
     pub vlines: Vec<(f64, RGBColor, String)>,
+    /// The fine grid: plotters' unlabelled lines between the labelled ones (ten to a
+    /// division, when the plotting area is at least 420 px wide). The time histories, six
+    /// small panels, go without it: it was a third of their raster time in the page (about
+    /// 660 rectangles a frame), and panels read better with the labelled grid only.
+    pub fine_grid: bool,
 }
 
 /// Where the plotting area of a drawn chart is, to map pointer positions back to data.
@@ -188,7 +193,7 @@ pub fn draw_xy<DB: DrawingBackend>(
     };
     let (plot_w, _) = ctx.plotting_area().dim_in_pixel();
     // The fine grid is one canvas stroke per line; small panels read better without it.
-    let light = if plot_w < 420 {
+    let light = if plot_w < 420 || !chart.fine_grid {
         RGBColor(0xee, 0xee, 0xee).mix(0.0)
     } else {
         RGBColor(0xee, 0xee, 0xee).mix(1.0)

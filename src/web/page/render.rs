@@ -718,6 +718,7 @@ impl Page {
                     stroke: chart::Stroke::Points(3),
                 },
             ],
+            fine_grid: true,
             ..Default::default()
         };
         if let Some(c) = canvas("gauge-residuals", 0.42, 220) {
