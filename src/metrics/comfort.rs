@@ -209,19 +209,25 @@ impl DigitalWeighting {
     }
 
     /// Filters a uniformly sampled signal (zero initial state).
+    ///
+    /// Every section in one pass over the samples, each with its own state: the arithmetic
+    /// of a pass per section in the same order (so the same bits), but the processor overlaps
+    /// one section's recurrence with the next one's instead of running them one after the
+    /// other (the page filters a crossing's seat acceleration every frame of a drag).
     pub fn filter(&self, x: &[f64]) -> Vec<f64> {
-        let mut y = x.to_vec();
-        for s in &self.sections {
-            let (mut z1, mut z2) = (0.0, 0.0);
-            for v in y.iter_mut() {
-                let input = *v;
-                let out = s.b[0] * input + z1;
-                z1 = s.b[1] * input - s.a[0] * out + z2;
-                z2 = s.b[2] * input - s.a[1] * out;
-                *v = out;
-            }
-        }
-        y
+        let mut z = vec![(0.0f64, 0.0f64); self.sections.len()];
+        x.iter()
+            .map(|&v| {
+                let mut input = v;
+                for (s, (z1, z2)) in self.sections.iter().zip(z.iter_mut()) {
+                    let out = s.b[0] * input + *z1;
+                    *z1 = s.b[1] * input - s.a[0] * out + *z2;
+                    *z2 = s.b[2] * input - s.a[1] * out;
+                    input = out;
+                }
+                input
+            })
+            .collect()
     }
 }
 
@@ -437,6 +443,31 @@ pub fn running_rms(a: &[f64], rate_hz: f64, tau_s: f64) -> Vec<f64> {
     out
 }
 
+/// The largest value of [`running_rms`] and the first sample where it is reached (0 and 0
+/// for a signal of zeros), without the per-sample square roots: the root is monotonic, so the
+/// largest window energy gives the largest running RMS.
+fn running_rms_max(a: &[f64], rate_hz: f64, tau_s: f64) -> (usize, f64) {
+    let dt = 1.0 / rate_hz;
+    let window = ((tau_s * rate_hz).round() as usize).max(1);
+    let mut prefix = Vec::with_capacity(a.len() + 1);
+    let (mut sum, mut comp) = (0.0f64, 0.0f64);
+    prefix.push(0.0);
+    let (mut k_max, mut e_max) = (0, 0.0f64);
+    for (k, v) in a.iter().enumerate() {
+        let yk = v * v - comp;
+        let tk = sum + yk;
+        comp = (tk - sum) - yk;
+        sum = tk;
+        prefix.push(sum);
+        let lo = (k + 1).saturating_sub(window);
+        let e = (sum - prefix[lo]).max(0.0);
+        if e > e_max {
+            (k_max, e_max) = (k, e);
+        }
+    }
+    (k_max, (e_max * dt / tau_s).sqrt())
+}
+
 /// Figures of a uniformly sampled weighted acceleration `a_w` (m/s²) at `rate_hz`.
 fn figures(unweighted: &[f64], aw: &[f64], opts: &ComfortOptions) -> ComfortReport {
     let n = aw.len();
@@ -451,18 +482,7 @@ fn figures(unweighted: &[f64], aw: &[f64], opts: &ComfortOptions) -> ComfortRepo
     let a_w = mean_sq(aw).sqrt();
     let peak = aw.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let crest = if a_w > 0.0 { peak / a_w } else { 0.0 };
-    let run = running_rms(aw, opts.rate_hz, opts.tau_s);
-    let (k_max, mtvv) =
-        run.iter().enumerate().fold(
-            (0, 0.0f64),
-            |(bk, bv), (k, &v)| {
-                if v > bv {
-                    (k, v)
-                } else {
-                    (bk, bv)
-                }
-            },
-        );
+    let (k_max, mtvv) = running_rms_max(aw, opts.rate_hz, opts.tau_s);
     let vdv = (aw.iter().map(|v| v.powi(4)).sum::<f64>() * dt).powf(0.25);
     ComfortReport {
         weighting: opts.weighting,
@@ -603,6 +623,43 @@ mod tests {
         let r = running_rms(&[2.0; 3000], 1000.0, 1.0);
         assert!((r[499] - 2.0 * 0.5f64.sqrt()).abs() < 1e-12);
         assert!((r[2999] - 2.0).abs() < 1e-12);
+    }
+
+    /// The one-pass filter gives the bits of a pass per section, and the running maximum the
+    /// maximum of the running RMS, on a crossing-like signal with a long tail of zeros.
+    #[test]
+    fn one_pass_filter_and_running_maximum_match_the_plain_computations() {
+        let rate = 4000.0;
+        let f = DigitalWeighting::new(Weighting::Wk, rate).unwrap();
+        let x: Vec<f64> = (0..20_000)
+            .map(|i| {
+                let t = i as f64 / rate;
+                if t < 3.0 {
+                    3.0 * (9.0 * t).sin() * (-1.5 * t).exp() + 0.4 * (61.0 * t).cos()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let mut plain = x.clone();
+        for s in &f.sections {
+            let (mut z1, mut z2) = (0.0, 0.0);
+            for v in plain.iter_mut() {
+                let input = *v;
+                let out = s.b[0] * input + z1;
+                z1 = s.b[1] * input - s.a[0] * out + z2;
+                z2 = s.b[2] * input - s.a[1] * out;
+                *v = out;
+            }
+        }
+        let aw = f.filter(&x);
+        assert_eq!(aw, plain);
+        let run = running_rms(&aw, rate, 1.0);
+        let (k, m) = running_rms_max(&aw, rate, 1.0);
+        let best = run.iter().copied().fold(0.0f64, f64::max);
+        assert_eq!(m, best);
+        assert_eq!(run[k], best);
+        assert_eq!(running_rms_max(&[0.0; 10], rate, 1.0), (0, 0.0));
     }
 
     #[test]
