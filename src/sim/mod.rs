@@ -624,12 +624,21 @@ pub fn simulate_state_space(
         out.gap_at.push(at);
     };
     record(0.0, &x, &mut out);
-    let advance = |t0: f64,
-                   t1: f64,
-                   h_target: f64,
-                   x: &mut DVector<f64>,
-                   out: &mut Crossing,
-                   discs: &mut Vec<Discrete>| {
+    // The step's products, written in place: the same products as `Φx + Γ0 u_a + Γ1 u_b` in
+    // nalgebra's operators (`mul_to` is what they call), summed in the same order, so the
+    // same bits without six allocations a step (a fifth of a crossing's time in the page).
+    let mut scratch = [
+        DVector::zeros(2 * n),
+        DVector::zeros(2 * n),
+        DVector::zeros(2 * n),
+    ];
+    let (mut ua_v, mut ub_v) = (DVector::zeros(2), DVector::zeros(2));
+    let mut advance = |t0: f64,
+                       t1: f64,
+                       h_target: f64,
+                       x: &mut DVector<f64>,
+                       out: &mut Crossing,
+                       discs: &mut Vec<Discrete>| {
         let len = t1 - t0;
         if len <= 1e-12 {
             return;
@@ -644,9 +653,15 @@ pub fn simulate_state_space(
             let (ua, _) = road(ta + 1e-12 * h);
             let (ub_, _) = road(tb - 1e-12 * h);
             let d = &discs[di];
-            let ua = DVector::from_row_slice(&ua);
-            let ubv = DVector::from_row_slice(&ub_);
-            *x = &d.phi * &*x + &d.gamma0 * ua + &d.gamma1 * ubv;
+            ua_v.copy_from_slice(&ua);
+            ub_v.copy_from_slice(&ub_);
+            let [phi_x, g0_u, g1_u] = &mut scratch;
+            d.phi.mul_to(&*x, phi_x);
+            d.gamma0.mul_to(&ua_v, g0_u);
+            d.gamma1.mul_to(&ub_v, g1_u);
+            for (i, xi) in x.iter_mut().enumerate() {
+                *xi = phi_x[i] + g0_u[i] + g1_u[i];
+            }
             record(tb, x, out);
         }
         let (u, ud) = road(t1 - 1e-9 * h);
