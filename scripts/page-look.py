@@ -5,9 +5,10 @@ dependency beyond Python's standard library (a minimal W3C WebDriver client):
         prints the page as the browser's print does (A4, 1 cm margins, the print stylesheet)
         once the verdict's speeds are in; --tolerance first runs a 100-sample tolerance run.
         Look at it with `pdftoppm -png -r 60 OUT.pdf page` (poppler-utils) and an image viewer.
-    WHERE=ID STEPS=N python3 scripts/page-look.py bench
+    WHERE=ID STEPS=N ALL=1 python3 scripts/page-look.py bench
         scrolls #ID into view (default the sweep chart; `verdict` for the verdict panel) and
-        runs window.humpBench(N, false) (default 60 steps); prints its JSON.
+        runs window.humpBench(N, false) (default 60 steps; with ALL=1, humpBench(N, true):
+        every view simulated and drawn each frame); prints its JSON.
 
 DIST (default dist) is served on a free port; chromedriver (/usr/bin/chromedriver) runs in its
 own process group, which is ended however the script ends."""
@@ -81,7 +82,7 @@ def main():
             js("document.getElementById(arguments[0]).scrollIntoView();", [{"sweep": "sweep-chart"}.get(where, where)])
             time.sleep(2)
             near = js("const r = document.getElementById('verdict').getBoundingClientRect(); return [Math.round(r.top), Math.round(r.bottom), innerHeight];")
-            r = jsa("const done = arguments[arguments.length - 1]; window.humpBench(%d, false).then(r => done(JSON.stringify(r)), e => done('error ' + e));" % steps)
+            r = jsa("const done = arguments[arguments.length - 1]; window.humpBench(%d, %s).then(r => done(JSON.stringify(r)), e => done('error ' + e));" % (steps, "true" if os.environ.get("ALL") == "1" else "false"))
             print(json.dumps({"where": where, "verdict_rect": near, "result": json.loads(r) if not r.startswith("error") else r}))
         req(base, "DELETE", s)
     finally:

@@ -69,7 +69,17 @@ pub fn set_text(id: &str, text: &str) {
     if let Some(e) = by_id::<Element>(id) {
         // Unchanged text is left alone: replacing it would still invalidate the layout.
         if e.text_content().as_deref() != Some(text) {
-            e.set_text_content(Some(text));
+            // A lone text node gets its data changed in place: `textContent` would remove it
+            // and insert a new one, which the browser styles and lays out anew (about twenty
+            // numbers a frame of a drag).
+            match e.first_child() {
+                Some(c)
+                    if c.node_type() == web_sys::Node::TEXT_NODE && c.next_sibling().is_none() =>
+                {
+                    c.set_node_value(Some(text))
+                }
+                _ => e.set_text_content(Some(text)),
+            }
         }
     }
 }

@@ -208,8 +208,9 @@ impl Page {
         self.tolerance_sync();
     }
 
-    /// Whether the panel's tables are to be drawn now: stale and near, and the design still
-    /// for [`VERDICT_QUIET_MS`] (or every view drawn each frame, the benchmark's `allViews`).
+    /// Whether the panel's tables are to be drawn now: stale and near (the benchmark's
+    /// `allViews` counts the panel as near, as a window tall enough to show every view does),
+    /// and the design still for [`VERDICT_QUIET_MS`].
     /// During a drag the rewritten tables cost the frame their style, layout and paint (about
     /// 10 ms more per frame with the panel on screen, measured with `humpBench`), so they follow
     /// once the drag pauses, with the crossing speeds (`compute_verdict_lane` draws them).
@@ -219,7 +220,7 @@ impl Page {
     pub(super) fn verdict_draw_due(&self) -> bool {
         let still = dom::now_ms() - self.verdict_changed_ms >= VERDICT_QUIET_MS
             || self.verdict_lanes.iter().all(Option::is_some);
-        self.verdict_stale && (self.bench_all_views || (self.verdict_near && still))
+        self.verdict_stale && (self.verdict_near || self.bench_all_views) && still
     }
 
     /// Whether the panel's crossing speeds wait to be computed, and the panel or the sweep
