@@ -2,7 +2,8 @@
 //! step 5 for a 5-term Fourier hump (paper Case I), as the optimizer evaluates it, and the
 //! sweeps the page draws (both vehicles, 5–120 km/h step 1): seat + tire loads, what a drag
 //! recomputes for the seat chart and the lift-off speeds, and every figure; the bottoming
-//! speeds the page shows beside the lift-off speeds.
+//! speeds the page shows beside the lift-off speeds; the watched crossings and their comfort
+//! figures, which a drag recomputes while their views are in view.
 //!
 //! Run: `cargo bench --bench sweep` (or `cargo bench --bench sweep -- <text>`: only the
 //! benchmarks whose label holds <text>).
@@ -125,6 +126,28 @@ fn main() {
         || {
             for ev in [&car, &truck] {
                 black_box(ev.sweep(black_box(&std_hump), &grid).expect("sweep"));
+            }
+        },
+    );
+    // What every frame of a drag adds while the comfort table, the side view or the time
+    // histories is in view: each lane's watched crossing (the general engine's time histories,
+    // 30 km/h, the page's default) and its ISO 2631 comfort figures.
+    time(
+        "page watched crossings: car + truck, case1 at 30 km/h, time histories",
+        50,
+        || {
+            for ev in [&car, &truck] {
+                black_box(ev.crossing(black_box(&hump), 30.0).expect("crossing"));
+            }
+        },
+    );
+    let watched = [&car, &truck].map(|ev| ev.crossing(&hump, 30.0).expect("crossing"));
+    time(
+        "page comfort figures: car + truck, case1 at 30 km/h (Wk, 4 kHz, 1 s tail)",
+        50,
+        || {
+            for c in &watched {
+                black_box(hump::metrics::comfort::comfort(black_box(c)));
             }
         },
     );
