@@ -49,7 +49,9 @@ pub(super) async fn after_rendering() -> Result<(), JsValue> {
 /// comes near. `near_views` lists the views drawn; `crossings_skipped` counts the evaluations
 /// that left out the watched crossings because none of their views (comfort table, side view,
 /// time histories) was near. With `all_views` every view counts as near for the run: the work
-/// of a page that simulates and draws everything each frame.
+/// of a page that simulates and draws everything each frame, as a window tall enough to show
+/// every view does (the verdict panel's tables then wait for the design to rest, as they do
+/// whenever the panel is near).
 pub fn bench_promise(steps: u32, all_views: bool) -> js_sys::Promise {
     wasm_bindgen_futures::future_to_promise(async move {
         let slider = by_id::<HtmlInputElement>("a1").ok_or("no slider a1 on this page")?;
