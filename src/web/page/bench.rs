@@ -32,9 +32,17 @@ pub(super) async fn after_rendering() -> Result<(), JsValue> {
     Ok(())
 }
 
+/// Unmeasured steps before a bench's drag. The first frames after the switch to `allViews`
+/// draw, for the first time, views that were far: canvases take their sizes, fonts are
+/// measured, the comfort table is built, new code is compiled (33–38 ms a frame for the first
+/// two in a trace, against 18–20 for the rest). A window tall enough to show every view has
+/// paid for those at load, not during a drag.
+const BENCH_WARMUP_STEPS: i64 = 3;
+
 /// The promise behind `humpBench(steps)`: `steps` scripted `input` events on `a1`, one per
 /// frame, each dispatched from a frame callback (as a real drag's events arrive once per
-/// frame). Per step three times from just before the event:
+/// frame), after [`BENCH_WARMUP_STEPS`] unmeasured ones. Per step three times from just before
+/// the event:
 ///
 /// - `p50_ms`/`p95_ms`/`max_ms`: until every view near the viewport has been repainted with
 ///   the new value *and* the browser has rendered the frame that shows it (style, layout,
@@ -68,8 +76,17 @@ pub fn bench_promise(steps: u32, all_views: bool) -> js_sys::Promise {
         let mut drawn = Vec::with_capacity(steps as usize);
         let mut next_frame_times = Vec::with_capacity(steps as usize);
         wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
-        for i in 0..steps.max(1) {
-            let phase = f64::from(i) / f64::from(steps.max(1));
+        let steps_i = i64::from(steps.max(1));
+        for i in -BENCH_WARMUP_STEPS..steps_i {
+            if i == 0 {
+                with_app(|app| {
+                    app.compute_ms.clear();
+                    app.phases.clear();
+                    app.skipped = [0; 4];
+                    app.crossings_skipped = 0;
+                });
+            }
+            let phase = i as f64 / steps_i as f64;
             let v = (start + 3.0 * (2.0 * std::f64::consts::PI * phase).sin())
                 .clamp(-A_MAX_CM, A_MAX_CM);
             let t0 = dom::now_ms();
@@ -86,11 +103,15 @@ pub fn bench_promise(steps: u32, all_views: bool) -> js_sys::Promise {
                 wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
                 frames += 1;
             }
-            drawn.push(dom::now_ms() - t0);
+            let drawn_ms = dom::now_ms() - t0;
             after_rendering().await?;
-            times.push(dom::now_ms() - t0);
+            let rendered_ms = dom::now_ms() - t0;
             wasm_bindgen_futures::JsFuture::from(next_frame()).await?;
-            next_frame_times.push(dom::now_ms() - t0);
+            if i >= 0 {
+                drawn.push(drawn_ms);
+                times.push(rendered_ms);
+                next_frame_times.push(dom::now_ms() - t0);
+            }
         }
         slider.set_value(&original);
         let ev = web_sys::Event::new_with_event_init_dict("input", &{
