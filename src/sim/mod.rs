@@ -599,14 +599,15 @@ pub fn simulate_state_space(
     let n = ss.dofs;
     let ub = Underbody::new(ss, profile);
     let mut out = grid.crossing(v, ss.probes.len());
+    // Heights and slopes of both wheels' road, each wheel's pair from one evaluation (the
+    // profile gives both at once: the same bits as asking twice, at half the trigonometry).
     let road = |t: f64| -> ([f64; 2], [f64; 2]) {
-        let xf = v * t;
-        let xr = v * (t - tau);
-        (
-            [sampler.height(xf), sampler.height(xr)],
-            [v * sampler.slope(xf), v * sampler.slope(xr)],
-        )
+        let (hf, sf) = sampler.height_slope(v * t);
+        let (hr, sr) = sampler.height_slope(v * (t - tau));
+        ([hf, hr], [v * sf, v * sr])
     };
+    // The step's inputs need heights only.
+    let heights = |t: f64| -> [f64; 2] { [sampler.height(v * t), sampler.height(v * (t - tau))] };
     let mut x = DVector::zeros(2 * n);
     let record = |t: f64, x: &DVector<f64>, out: &mut Crossing| {
         let (u, ud) = road(t);
@@ -650,8 +651,8 @@ pub fn simulate_state_space(
             let ta = t0 + k as f64 * h;
             let tb = if k + 1 == steps { t1 } else { ta + h };
             // Inputs just inside the step, so a kink at a segment end is held exactly.
-            let (ua, _) = road(ta + 1e-12 * h);
-            let (ub_, _) = road(tb - 1e-12 * h);
+            let ua = heights(ta + 1e-12 * h);
+            let ub_ = heights(tb - 1e-12 * h);
             let d = &discs[di];
             ua_v.copy_from_slice(&ua);
             ub_v.copy_from_slice(&ub_);

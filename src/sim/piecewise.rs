@@ -1217,8 +1217,8 @@ impl Recorder {
     fn record(&mut self, t: f64, x: &DVector<f64>, mask: usize, eng: &Engine<'_>) -> Result<()> {
         let (v, n) = (self.v, eng.n);
         let (xf, xr) = (v * t, v * (t - self.tau));
-        let u = [self.sampler.height(xf), self.sampler.height(xr)];
-        let ud = [v * self.sampler.slope(xf), v * self.sampler.slope(xr)];
+        let ((hf, sf), (hr, sr)) = (self.sampler.height_slope(xf), self.sampler.height_slope(xr));
+        let (u, ud) = ([hf, hr], [v * sf, v * sr]);
         let out = &mut self.out;
         out.t.push(t);
         out.road[0].push(u[0]);
