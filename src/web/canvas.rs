@@ -16,6 +16,12 @@
 //!   [`crate::chart::polyline`]'s exact reduction: repeats and points that continue a straight
 //!   segment are left out, so a history of thousands of samples is stroked as the same line
 //!   with a fifth of the vertices (and of the calls into the browser).
+//! - **A 2 px line is four hairlines.** An opaque line of width 2 (the charts' data series) is
+//!   stroked as four 1 px lines offset by half a pixel each way, a 2 × 2 brush: the same line
+//!   to the eye, but a 1 px stroke takes the rasteriser's hairline path, and a software canvas
+//!   spent 2.5 of the time histories' 4 ms of raster per frame on its 2 px strokes (measured in
+//!   headless Chromium: 4.1 → 2.4 ms). Translucent lines keep the plain stroke (overlapping
+//!   hairlines would darken them).
 //! - **Grid lines are rectangles.** A horizontal or vertical line is filled as the rectangle
 //!   its stroke covers: the same pixels, a fraction of the raster time in a software canvas.
 
@@ -28,7 +34,7 @@ use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontTransform,
 };
 use wasm_bindgen::{JsCast, JsValue};
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlElement};
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlElement, Path2d};
 
 use crate::chart::polyline;
 
@@ -111,6 +117,9 @@ fn font_height<S: BackendTextStyle>(font: &str, style: &S) -> u32 {
     h
 }
 
+/// Offsets (px) of the four 1 px strokes that draw an opaque 2 px line: a 2 × 2 brush.
+const HAIRLINE_BRUSH: [(f64, f64); 4] = [(-0.5, -0.5), (0.5, -0.5), (-0.5, 0.5), (0.5, 0.5)];
+
 /// The canvas state this backend has set (None: unknown, set it before use).
 #[derive(Default)]
 struct State {
@@ -127,8 +136,8 @@ pub struct FastCanvas {
     canvas: HtmlCanvasElement,
     ctx: CanvasRenderingContext2d,
     state: State,
-    /// Style (CSS colour, width) of the path being collected, if one is open.
-    open: Option<(String, u32)>,
+    /// Style (CSS colour, width) and the path being collected, if one is open.
+    open: Option<(String, u32, Path2d)>,
     /// The reduced points of the path or polygon being drawn (kept to reuse its allocation).
     points: Vec<BackendCoord>,
 }
@@ -168,33 +177,47 @@ impl FastCanvas {
         }
     }
 
-    /// Strokes the collected path, if any.
+    /// Strokes the collected path, if any: a 2 px one as the [`HAIRLINE_BRUSH`]'s four 1 px
+    /// strokes (see the module docs), any other width as one stroke.
     fn flush(&mut self) {
-        if self.open.take().is_some() {
-            self.ctx.stroke();
+        let Some((color, width, path)) = self.open.take() else {
+            return;
+        };
+        if width == 2 {
+            self.set_stroke(&color, 1);
+            for (dx, dy) in HAIRLINE_BRUSH {
+                // Offsets of ±0.5 undo exactly: the transform is the identity again after.
+                let _ = self.ctx.translate(dx, dy);
+                self.ctx.stroke_with_path(&path);
+                let _ = self.ctx.translate(-dx, -dy);
+            }
+        } else {
+            self.set_stroke(&color, width);
+            self.ctx.stroke_with_path(&path);
         }
     }
 
-    /// Opens (or continues) a collected path of this style; false: draw it on its own.
-    fn join(&mut self, color: BackendColor, width: u32) -> bool {
+    /// The collected path of this style, opened if need be (so that it goes on the current
+    /// one); None for a translucent colour, which is drawn on its own (overlaps of translucent
+    /// strokes in one path would not blend as before).
+    fn join(&mut self, color: BackendColor, width: u32) -> Option<&Path2d> {
         if color.alpha < 1.0 {
-            // Overlaps of translucent strokes in one path would not blend as before.
             self.flush();
-            return false;
+            return None;
         }
         let c = css(color);
-        if self
+        let same = self
             .open
             .as_ref()
-            .is_some_and(|(oc, ow)| *oc == c && *ow == width)
-        {
-            return true;
+            .is_some_and(|(oc, ow, _)| *oc == c && *ow == width);
+        if !same {
+            self.flush();
+            // Path2D's constructor cannot fail in a browser that has it; without it, the line
+            // is drawn on its own.
+            let path = Path2d::new().ok()?;
+            self.open = Some((c, width, path));
         }
-        self.flush();
-        self.set_stroke(&c, width);
-        self.ctx.begin_path();
-        self.open = Some((c, width));
-        true
+        self.open.as_ref().map(|(_, _, p)| p)
     }
 }
 
@@ -269,14 +292,14 @@ impl DrawingBackend for FastCanvas {
             (f64::from(from.0), f64::from(from.1)),
             (f64::from(to.0), f64::from(to.1)),
         );
-        let joined = self.join(color, width);
-        if !joined {
+        if let Some(path) = self.join(color, width) {
+            path.move_to(a.0, a.1);
+            path.line_to(b.0, b.1);
+        } else {
             self.set_stroke(&css(color), width);
             self.ctx.begin_path();
-        }
-        self.ctx.move_to(a.0, a.1);
-        self.ctx.line_to(b.0, b.1);
-        if !joined {
+            self.ctx.move_to(a.0, a.1);
+            self.ctx.line_to(b.0, b.1);
             self.ctx.stroke();
         }
         Ok(())
@@ -328,19 +351,21 @@ impl DrawingBackend for FastCanvas {
             return Ok(());
         };
         let width = style.stroke_width();
-        let joined = self.join(color, width);
-        if !joined {
+        if let Some(path) = self.join(color, width) {
+            path.move_to(f64::from(start.0), f64::from(start.1));
+            for p in rest {
+                path.line_to(f64::from(p.0), f64::from(p.1));
+            }
+        } else {
             self.set_stroke(&css(color), width);
             self.ctx.begin_path();
-        }
-        self.ctx.move_to(f64::from(start.0), f64::from(start.1));
-        for p in rest {
-            self.ctx.line_to(f64::from(p.0), f64::from(p.1));
-        }
-        self.points = points;
-        if !joined {
+            self.ctx.move_to(f64::from(start.0), f64::from(start.1));
+            for p in rest {
+                self.ctx.line_to(f64::from(p.0), f64::from(p.1));
+            }
             self.ctx.stroke();
         }
+        self.points = points;
         Ok(())
     }
 
