@@ -502,3 +502,81 @@ fn calibration_overlay_has_a_panel_per_channel_with_units_and_a_legend() {
         "an epoch tick label: {t:?}"
     );
 }
+
+fn text_x(svg: &str, label: &str) -> Option<f64> {
+    svg.split("<text").skip(1).find_map(|part| {
+        let (tag, rest) = part.split_once('>')?;
+        let content = rest.split("</text>").next()?.trim();
+        if content != label {
+            return None;
+        }
+        tag.split(" x=\"").nth(1)?.split('"').next()?.parse().ok()
+    })
+}
+
+#[test]
+fn a_marker_label_stays_in_the_plot_and_off_its_neighbour() {
+    let (xs, ys) = ((50, 550), (20, 260));
+    let size = (120, 14);
+    // Room on the right: right of the mark, above it.
+    let b = place_label((200, 150), size, xs, ys, &[], &[]);
+    assert_eq!((b.x0, b.y0, b.x1, b.y1), (208, 134, 328, 148));
+    // Near the right edge: left of the mark.
+    let b = place_label((540, 150), size, xs, ys, &[], &[]);
+    assert_eq!((b.x1, b.y0), (532, 134));
+    // A label already right-above: left-above instead, then below when both are taken.
+    let first = place_label((300, 150), size, xs, ys, &[], &[]);
+    let second = place_label((305, 152), size, xs, ys, &[first], &[]);
+    assert!(second.x1 <= 297 && second.y1 <= 150, "{second:?}");
+    let third = place_label((302, 151), size, xs, ys, &[first, second], &[]);
+    assert!(third.y0 > 151, "{third:?}");
+    // A curve through the right-above place: another side.
+    let curve: Vec<(i32, i32)> = (200..340).map(|x| (x, 140)).collect();
+    let b = place_label((200, 150), size, xs, ys, &[], &curve);
+    assert!(
+        !curve
+            .iter()
+            .any(|&(x, y)| (b.x0..=b.x1).contains(&x) && (b.y0..=b.y1).contains(&y)),
+        "{b:?}"
+    );
+    // In a corner with no side free: moved inside the area.
+    let b = place_label((548, 22), size, xs, ys, &[], &[]);
+    assert!(
+        b.x0 >= xs.0 && b.x1 <= xs.1 && b.y0 >= ys.0 && b.y1 <= ys.1,
+        "{b:?}"
+    );
+    // Larger than the area: its left and top edges inside.
+    let b = place_label((100, 100), (900, 400), xs, ys, &[], &[]);
+    assert_eq!((b.x0, b.y0), (xs.0, ys.0));
+}
+
+#[test]
+fn a_marker_at_the_right_edge_is_labelled_to_its_left() {
+    let mut chart = chart_of(vec![line("a", &[(0.0, 0.5), (1.0, 0.5)])]);
+    let label = "truck lift-off 104.0 km/h";
+    chart.markers.push(Marker {
+        x: 0.97,
+        y: 0.5,
+        label: label.into(),
+        color: RED,
+    });
+    chart.markers.push(Marker {
+        x: 0.2,
+        y: 0.5,
+        label: "car comfort-limited 20.0 km/h".into(),
+        color: BLUE,
+    });
+    let mut out = String::new();
+    let frame = {
+        let root = SVGBackend::with_string(&mut out, (600, 300)).into_drawing_area();
+        draw_xy(&root, &chart).unwrap()
+    };
+    let mark_x = f64::from(frame.px.0) + 0.97 * f64::from(frame.px.1 - frame.px.0);
+    let x = text_x(&out, label).expect("the lift-off label is drawn");
+    assert!(x < mark_x - 8.0, "label at {x}, mark at {mark_x}");
+    assert!(x >= f64::from(frame.px.0));
+    // The other has room on its right.
+    let x = text_x(&out, "car comfort-limited 20.0 km/h").expect("drawn");
+    let mark_x = f64::from(frame.px.0) + 0.2 * f64::from(frame.px.1 - frame.px.0);
+    assert!(x > mark_x, "label at {x}, mark at {mark_x}");
+}

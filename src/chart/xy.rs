@@ -265,21 +265,48 @@ pub fn draw_xy<DB: DrawingBackend>(
             .map_err(err)?;
         }
     }
+    let (px, py) = ctx.plotting_area().get_pixel_range();
+    let mut taken: Vec<LabelBox> = Vec::new();
+    let ink = if chart.markers.iter().any(|m| !m.label.is_empty()) {
+        ink_of(chart, |x, y| ctx.backend_coord(&(x, y)))
+    } else {
+        Vec::new()
+    };
     for m in &chart.markers {
         let color = m.color;
-        let label = m.label.clone();
         ctx.draw_series(std::iter::once(
-            EmptyElement::at((m.x, m.y))
-                + Cross::new((0, 0), 7, color.stroke_width(3))
-                + Text::new(
-                    label,
-                    (8, -(fs as i32) - 2),
-                    (FONT, fs).into_font().color(&color),
-                ),
+            EmptyElement::at((m.x, m.y)) + Cross::new((0, 0), 7, color.stroke_width(3)),
         ))
         .map_err(err)?;
+        if m.label.is_empty() {
+            continue;
+        }
+        let font = (FONT, fs).into_font().color(&color);
+        let (w, h) = area.estimate_text_size(&m.label, &font).map_err(err)?;
+        let at = ctx.backend_coord(&(m.x, m.y));
+        let b = place_label(
+            at,
+            (w as i32, h as i32),
+            (px.start, px.end),
+            (py.start, py.end),
+            &taken,
+            &ink,
+        );
+        // A pale ground under the text, so that it reads over the lines it crosses (`area`
+        // draws relative to its own corner; the boxes are in canvas pixels).
+        let (ox, oy) = area.get_base_pixel();
+        area.draw(&Rectangle::new(
+            [
+                (b.x0 - 2 - ox, b.y0 - 1 - oy),
+                (b.x1 + 2 - ox, b.y1 + 1 - oy),
+            ],
+            WHITE.mix(0.8).filled(),
+        ))
+        .map_err(err)?;
+        area.draw(&Text::new(m.label.clone(), (b.x0 - ox, b.y0 - oy), font))
+            .map_err(err)?;
+        taken.push(b);
     }
-    let (px, py) = ctx.plotting_area().get_pixel_range();
     match placement {
         Some(Legend::Corner(boxed, at)) => {
             draw_legend_box(&ctx.plotting_area().strip_coord_spec(), &legend, &boxed, at)?
@@ -304,6 +331,86 @@ pub fn draw_xy<DB: DrawingBackend>(
         x: x_range,
         y: y_range,
     })
+}
+
+/// A marker label's box on the canvas, px (left, top, right, bottom).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LabelBox {
+    /// Left edge.
+    pub x0: i32,
+    /// Top edge.
+    pub y0: i32,
+    /// Right edge.
+    pub x1: i32,
+    /// Bottom edge.
+    pub y1: i32,
+}
+
+impl LabelBox {
+    /// Whether the two boxes come within `pad` px of each other.
+    fn near(&self, o: &LabelBox, pad: i32) -> bool {
+        self.x0 < o.x1 + pad && o.x0 < self.x1 + pad && self.y0 < o.y1 + pad && o.y0 < self.y1 + pad
+    }
+
+    fn holds(&self, p: (i32, i32)) -> bool {
+        (self.x0..=self.x1).contains(&p.0) && (self.y0..=self.y1).contains(&p.1)
+    }
+}
+
+/// Where the label (`size` px) of a marker at `at` goes. The places tried are beside the mark:
+/// right and above it, left and above, right and below, left and below, then the same a line
+/// further out. Of those inside the plotting area (`xs`, `ys`, px), the one that comes near no
+/// label already placed (`taken`) and covers the fewest points of the data's `ink` wins, the
+/// earlier on a tie; when none is inside, the first is moved into the area. So a mark near the
+/// right edge is labelled to its left, two marks close together (a lift-off and a
+/// comfort-limited speed) do not write over each other, and a label leaves a curve alone where
+/// it can.
+pub fn place_label(
+    at: (i32, i32),
+    size: (i32, i32),
+    xs: (i32, i32),
+    ys: (i32, i32),
+    taken: &[LabelBox],
+    ink: &[(i32, i32)],
+) -> LabelBox {
+    let (w, h) = size;
+    let gap = 8;
+    let boxed = |x0: i32, y0: i32| LabelBox {
+        x0,
+        y0,
+        x1: x0 + w,
+        y1: y0 + h,
+    };
+    let (right, left) = (at.0 + gap, at.0 - gap - w);
+    let (above, below) = (at.1 - h - 2, at.1 + gap);
+    let candidates = [
+        boxed(right, above),
+        boxed(left, above),
+        boxed(right, below),
+        boxed(left, below),
+        boxed(right, above - h),
+        boxed(left, above - h),
+        boxed(right, below + h),
+        boxed(left, below + h),
+    ];
+    let inside = |b: &LabelBox| b.x0 >= xs.0 && b.x1 <= xs.1 && b.y0 >= ys.0 && b.y1 <= ys.1;
+    let cost = |b: &LabelBox| {
+        let crowded = taken.iter().any(|t| t.near(b, 4));
+        (crowded, ink.iter().filter(|&&p| b.holds(p)).count())
+    };
+    if let Some(b) = candidates
+        .iter()
+        .filter(|b| inside(b))
+        .min_by_key(|b| cost(b))
+    {
+        return *b;
+    }
+    // Too close to a corner for any side: the first box shifted into the area (its left and
+    // top edges win when the label is larger than the area).
+    let b = candidates[0];
+    let x0 = b.x0.min(xs.1 - w).max(xs.0);
+    let y0 = b.y0.min(ys.1 - h).max(ys.0);
+    boxed(x0, y0)
 }
 
 /// Thins a line to what `columns` pixel columns can show: in each column the first, the
