@@ -368,15 +368,25 @@ fn side_view_keeps_the_truck_cab_and_seat_in_view_at_any_exaggeration() {
 }
 
 /// The y of the SVG text element whose content is `label`.
-fn text_y(svg: &str, label: &str) -> Option<f64> {
+/// An attribute (`x`, `y`) of the `<text>` element whose content is `label`.
+fn text_attr(svg: &str, label: &str, attr: &str) -> Option<f64> {
     svg.split("<text").skip(1).find_map(|part| {
         let (tag, rest) = part.split_once('>')?;
         let content = rest.split("</text>").next()?.trim();
         if content != label {
             return None;
         }
-        tag.split(" y=\"").nth(1)?.split('"').next()?.parse().ok()
+        tag.split(&format!(" {attr}=\""))
+            .nth(1)?
+            .split('"')
+            .next()?
+            .parse()
+            .ok()
     })
+}
+
+fn text_y(svg: &str, label: &str) -> Option<f64> {
+    text_attr(svg, label, "y")
 }
 
 fn chart_of(series: Vec<Series>) -> XyChart {
@@ -503,17 +513,6 @@ fn calibration_overlay_has_a_panel_per_channel_with_units_and_a_legend() {
     );
 }
 
-fn text_x(svg: &str, label: &str) -> Option<f64> {
-    svg.split("<text").skip(1).find_map(|part| {
-        let (tag, rest) = part.split_once('>')?;
-        let content = rest.split("</text>").next()?.trim();
-        if content != label {
-            return None;
-        }
-        tag.split(" x=\"").nth(1)?.split('"').next()?.parse().ok()
-    })
-}
-
 #[test]
 fn a_marker_label_stays_in_the_plot_and_off_its_neighbour() {
     let (xs, ys) = ((50, 550), (20, 260));
@@ -572,11 +571,11 @@ fn a_marker_at_the_right_edge_is_labelled_to_its_left() {
         draw_xy(&root, &chart).unwrap()
     };
     let mark_x = f64::from(frame.px.0) + 0.97 * f64::from(frame.px.1 - frame.px.0);
-    let x = text_x(&out, label).expect("the lift-off label is drawn");
+    let x = text_attr(&out, label, "x").expect("the lift-off label is drawn");
     assert!(x < mark_x - 8.0, "label at {x}, mark at {mark_x}");
     assert!(x >= f64::from(frame.px.0));
     // The other has room on its right.
-    let x = text_x(&out, "car comfort-limited 20.0 km/h").expect("drawn");
+    let x = text_attr(&out, "car comfort-limited 20.0 km/h", "x").expect("drawn");
     let mark_x = f64::from(frame.px.0) + 0.2 * f64::from(frame.px.1 - frame.px.0);
     assert!(x > mark_x, "label at {x}, mark at {mark_x}");
 }
