@@ -197,6 +197,26 @@ impl FastCanvas {
         }
     }
 
+    /// Puts the polyline `points` on the collected path of this style, or, for a translucent
+    /// colour, strokes it on its own at once.
+    fn stroke_points(&mut self, color: BackendColor, width: u32, points: &[BackendCoord]) {
+        let trace = |path: &Path2d| {
+            if let Some((start, rest)) = points.split_first() {
+                path.move_to(f64::from(start.0), f64::from(start.1));
+                for p in rest {
+                    path.line_to(f64::from(p.0), f64::from(p.1));
+                }
+            }
+        };
+        if let Some(path) = self.join(color, width) {
+            trace(path);
+        } else if let Ok(path) = Path2d::new() {
+            trace(&path);
+            self.set_stroke(&css(color), width);
+            self.ctx.stroke_with_path(&path);
+        }
+    }
+
     /// The collected path of this style, opened if need be (so that it goes on the current
     /// one); None for a translucent colour, which is drawn on its own (overlaps of translucent
     /// strokes in one path would not blend as before).
@@ -288,20 +308,7 @@ impl DrawingBackend for FastCanvas {
             }
             return Ok(());
         }
-        let (a, b) = (
-            (f64::from(from.0), f64::from(from.1)),
-            (f64::from(to.0), f64::from(to.1)),
-        );
-        if let Some(path) = self.join(color, width) {
-            path.move_to(a.0, a.1);
-            path.line_to(b.0, b.1);
-        } else {
-            self.set_stroke(&css(color), width);
-            self.ctx.begin_path();
-            self.ctx.move_to(a.0, a.1);
-            self.ctx.line_to(b.0, b.1);
-            self.ctx.stroke();
-        }
+        self.stroke_points(color, width, &[from, to]);
         Ok(())
     }
 
@@ -346,25 +353,12 @@ impl DrawingBackend for FastCanvas {
         for p in path {
             polyline::push_reduced(&mut points, p);
         }
-        let Some((start, rest)) = points.split_first() else {
+        if points.is_empty() {
             self.points = points;
             return Ok(());
-        };
-        let width = style.stroke_width();
-        if let Some(path) = self.join(color, width) {
-            path.move_to(f64::from(start.0), f64::from(start.1));
-            for p in rest {
-                path.line_to(f64::from(p.0), f64::from(p.1));
-            }
-        } else {
-            self.set_stroke(&css(color), width);
-            self.ctx.begin_path();
-            self.ctx.move_to(f64::from(start.0), f64::from(start.1));
-            for p in rest {
-                self.ctx.line_to(f64::from(p.0), f64::from(p.1));
-            }
-            self.ctx.stroke();
         }
+        let width = style.stroke_width();
+        self.stroke_points(color, width, &points);
         self.points = points;
         Ok(())
     }
