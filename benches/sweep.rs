@@ -15,6 +15,12 @@ use hump::metrics::travel::LinearTravel;
 use hump::metrics::{speed_grid, Evaluator};
 use hump::model::Vehicle;
 use hump::profile::preset;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
+};
+use hump::chart::{self, History};
 
 fn time<F: FnMut()>(label: &str, iters: usize, mut f: F) -> f64 {
     // `cargo bench --bench sweep -- <text>` runs only the benchmarks whose label holds <text>
@@ -151,8 +157,119 @@ fn main() {
             }
         },
     );
+    // What drawing them costs the page's own code each frame (plotters' layout, ticks,
+    // labels, the reduction of each line to the vertices it needs), into a backend that
+    // draws nothing: the part of a frame's drawing that is not the browser's raster.
+    time(
+        "page time histories drawn: 6 panels of 450 x 187 px (no raster)",
+        50,
+        || {
+            {
+                let area: DrawingArea<_, Shift> = NullBackend { size: (900, 560) }.into_drawing_area();
+                let cells = area.split_evenly((3, 2));
+                let kinds = [History::SeatAcc, History::TireLoads, History::Gap];
+                for (row, what) in kinds.iter().enumerate() {
+                    for (k, c) in watched.iter().enumerate() {
+                        let color = if k == 0 { chart::CAR } else { chart::TRUCK };
+                        let ch = chart::history_chart(*what, "car", color, c, Some(1.0));
+                        black_box(chart::draw_xy(&cells[row * 2 + k], &ch).expect("draw"));
+                    }
+                }
+            }
+        },
+    );
     println!(
         "(machine: {} logical cores)",
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
+}
+
+/// A backend that draws nothing: what is timed is the charts' own work (layout, ticks,
+/// labels, the reduction of each line), not a rasteriser's.
+struct NullBackend {
+    size: (u32, u32),
+}
+
+impl DrawingBackend for NullBackend {
+    type ErrorType = std::convert::Infallible;
+    fn get_size(&self) -> (u32, u32) {
+        self.size
+    }
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        Ok(())
+    }
+    fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        Ok(())
+    }
+    fn draw_pixel(
+        &mut self,
+        _: BackendCoord,
+        _: BackendColor,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        Ok(())
+    }
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        a: BackendCoord,
+        b: BackendCoord,
+        _: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        black_box((a, b));
+        Ok(())
+    }
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        a: BackendCoord,
+        b: BackendCoord,
+        _: &S,
+        _: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        black_box((a, b));
+        Ok(())
+    }
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        _: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        // The page's backend reduces a path to the vertices a line needs.
+        black_box(hump::chart::polyline::reduce(path));
+        Ok(())
+    }
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        c: BackendCoord,
+        _: u32,
+        _: &S,
+        _: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        black_box(c);
+        Ok(())
+    }
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        _: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        black_box(vert.into_iter().count());
+        Ok(())
+    }
+    fn draw_text<TStyle: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        _: &TStyle,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        black_box((text.len(), pos));
+        Ok(())
+    }
+    fn estimate_text_size<TStyle: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &TStyle,
+    ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
+        // The page caches the browser's measure; a fixed estimate stands in for it.
+        let px = style.size() as u32;
+        Ok((text.chars().count() as u32 * px / 2, px))
+    }
 }

@@ -29,33 +29,37 @@ pub(super) const LEGEND_SAMPLE: i32 = 30;
 pub(super) const LEGEND_MARGIN: i32 = 10;
 pub(super) const LEGEND_INSET: i32 = 5;
 
-/// Every point a legend should not hide: the series' points, their lines followed every 8 px
-/// (a long straight piece has no points of its own), and the markers, through `to_px`.
-pub(super) fn ink_of(chart: &XyChart, to_px: impl Fn(f64, f64) -> (i32, i32)) -> Vec<(i32, i32)> {
+/// Every point a legend or a label should not hide: the points of the lines as drawn
+/// (`lines`: each series' stroke and finite pieces, as [`finite_pieces`] cuts and thins them),
+/// their lines followed every 8 px (a long straight piece has no points of its own), and the
+/// markers, through `to_px`.
+pub(super) fn ink_of(
+    lines: &[DrawnLine],
+    markers: &[Marker],
+    to_px: impl Fn(f64, f64) -> (i32, i32),
+) -> Vec<(i32, i32)> {
     let mut ink = Vec::new();
-    for s in &chart.series {
-        let mut last: Option<(i32, i32)> = None;
-        for (&x, &y) in s.x.iter().zip(&s.y) {
-            if !(x.is_finite() && y.is_finite()) {
-                last = None;
-                continue;
-            }
-            let p = to_px(x, y);
-            if let (Some(q), false) = (last, matches!(s.stroke, Stroke::Points(_))) {
-                let steps = ((p.0 - q.0).abs().max((p.1 - q.1).abs()) / 8).min(512);
-                for k in 1..steps {
-                    let f = f64::from(k) / f64::from(steps);
-                    ink.push((
-                        q.0 + (f * f64::from(p.0 - q.0)) as i32,
-                        q.1 + (f * f64::from(p.1 - q.1)) as i32,
-                    ));
+    for (stroke, pieces) in lines {
+        for piece in pieces {
+            let mut last: Option<(i32, i32)> = None;
+            for &(x, y) in piece {
+                let p = to_px(x, y);
+                if let (Some(q), false) = (last, matches!(stroke, Stroke::Points(_))) {
+                    let steps = ((p.0 - q.0).abs().max((p.1 - q.1).abs()) / 8).min(512);
+                    for k in 1..steps {
+                        let f = f64::from(k) / f64::from(steps);
+                        ink.push((
+                            q.0 + (f * f64::from(p.0 - q.0)) as i32,
+                            q.1 + (f * f64::from(p.1 - q.1)) as i32,
+                        ));
+                    }
                 }
+                ink.push(p);
+                last = Some(p);
             }
-            ink.push(p);
-            last = Some(p);
         }
     }
-    for m in &chart.markers {
+    for m in markers {
         ink.push(to_px(m.x, m.y));
     }
     ink

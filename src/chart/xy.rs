@@ -158,6 +158,15 @@ pub fn draw_xy<DB: DrawingBackend>(
             .map_err(err)
     };
     let mut ctx = build(0)?;
+    // Each series cut at its non-finite values (gaps stay gaps) and thinned to what the plot's
+    // columns can show, once: the legend, the labels and the drawing all use these pieces. A
+    // legend below the plot changes its height only, so the columns stay.
+    let (plot_w, _) = ctx.plotting_area().dim_in_pixel();
+    let lines: Vec<DrawnLine> = chart
+        .series
+        .iter()
+        .map(|s| (s.stroke, finite_pieces(s, x_range, plot_w as usize)))
+        .collect();
     // The legend: one entry per labelled series that has a point to show.
     let legend: Vec<(&str, RGBColor, Stroke)> = chart
         .series
@@ -175,7 +184,7 @@ pub fn draw_xy<DB: DrawingBackend>(
         None
     } else {
         let (px, py) = ctx.plotting_area().get_pixel_range();
-        let ink = ink_of(chart, |x, y| {
+        let ink = ink_of(&lines, &chart.markers, |x, y| {
             let (bx, by) = ctx.backend_coord(&(x, y));
             (bx - px.start, by - py.start)
         });
@@ -191,7 +200,6 @@ pub fn draw_xy<DB: DrawingBackend>(
             }
         }
     };
-    let (plot_w, _) = ctx.plotting_area().dim_in_pixel();
     // The fine grid is one canvas stroke per line; small panels read better without it.
     let light = if plot_w < 420 || !chart.fine_grid {
         RGBColor(0xee, 0xee, 0xee).mix(0.0)
@@ -211,27 +219,10 @@ pub fn draw_xy<DB: DrawingBackend>(
         .y_label_formatter(&|v| plain_number(*v))
         .draw()
         .map_err(err)?;
-    for s in &chart.series {
+    for (s, (_, pieces)) in chart.series.iter().zip(&lines) {
         let color = s.color;
-        // Split at non-finite values so that gaps stay gaps.
-        let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-        for (&x, &y) in s.x.iter().zip(&s.y) {
-            if x.is_finite() && y.is_finite() {
-                if let Some(seg) = segments.last_mut() {
-                    seg.push((x, y));
-                }
-            } else if segments.last().is_some_and(|seg| !seg.is_empty()) {
-                segments.push(Vec::new());
-            }
-        }
-        for seg in segments {
-            if seg.is_empty() {
-                continue;
-            }
-            let seg = match s.stroke {
-                Stroke::Points(_) => seg,
-                _ => decimate(seg, x_range, plot_w as usize),
-            };
+        for seg in pieces {
+            let seg = seg.iter().copied();
             match s.stroke {
                 Stroke::Solid(wd) => ctx
                     .draw_series(LineSeries::new(seg, color.stroke_width(wd)))
@@ -241,7 +232,7 @@ pub fn draw_xy<DB: DrawingBackend>(
                     .map_err(err)?,
                 Stroke::Points(r) => ctx
                     .draw_series(
-                        seg.into_iter()
+                        seg
                             .map(|p| Circle::new(p, r, color.filled()).into_dyn()),
                     )
                     .map_err(err)?,
@@ -268,7 +259,7 @@ pub fn draw_xy<DB: DrawingBackend>(
     let (px, py) = ctx.plotting_area().get_pixel_range();
     let mut taken: Vec<LabelBox> = Vec::new();
     let ink = if chart.markers.iter().any(|m| !m.label.is_empty()) {
-        ink_of(chart, |x, y| ctx.backend_coord(&(x, y)))
+        ink_of(&lines, &chart.markers, |x, y| ctx.backend_coord(&(x, y)))
     } else {
         Vec::new()
     };
@@ -413,6 +404,32 @@ pub fn place_label(
     boxed(x0, y0)
 }
 
+/// A series as drawn: its stroke and its finite pieces ([`finite_pieces`]).
+pub(super) type DrawnLine = (Stroke, Vec<Vec<(f64, f64)>>);
+
+/// A series' finite pieces (cut at its non-finite values, empty pieces left out), each line
+/// thinned by [`decimate`] to `columns` columns over `x_range`; points stay as they are.
+fn finite_pieces(s: &Series, x_range: (f64, f64), columns: usize) -> Vec<Vec<(f64, f64)>> {
+    let mut pieces: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (&x, &y) in s.x.iter().zip(&s.y) {
+        if x.is_finite() && y.is_finite() {
+            if let Some(seg) = pieces.last_mut() {
+                seg.push((x, y));
+            }
+        } else if pieces.last().is_some_and(|seg| !seg.is_empty()) {
+            pieces.push(Vec::new());
+        }
+    }
+    pieces.retain(|p| !p.is_empty());
+    match s.stroke {
+        Stroke::Points(_) => pieces,
+        _ => pieces
+            .into_iter()
+            .map(|p| decimate(p, x_range, columns))
+            .collect(),
+    }
+}
+
 /// Thins a line to what `columns` pixel columns can show: in each column the first, the
 /// lowest, the highest and the last point, in order (peaks survive). Lines with at most two
 /// points per column are returned as they are.
@@ -425,11 +442,18 @@ pub fn decimate(points: Vec<(f64, f64)>, x_range: (f64, f64), columns: usize) ->
     let column = |x: f64| (((x - x_range.0) / span) * columns as f64).floor() as i64;
     let mut out = Vec::with_capacity(4 * columns + 4);
     let mut i = 0;
+    // Each point's column is computed once: the one that ends a column starts the next.
+    let mut c = column(points[0].0);
     while i < points.len() {
-        let c = column(points[i].0);
         let mut j = i;
         let (mut lo, mut hi) = (i, i);
-        while j + 1 < points.len() && column(points[j + 1].0) == c {
+        let mut next = None;
+        while j + 1 < points.len() {
+            let cj = column(points[j + 1].0);
+            if cj != c {
+                next = Some(cj);
+                break;
+            }
             j += 1;
             if points[j].1 < points[lo].1 {
                 lo = j;
@@ -445,6 +469,9 @@ pub fn decimate(points: Vec<(f64, f64)>, x_range: (f64, f64), columns: usize) ->
             }
         }
         i = j + 1;
+        if let Some(nc) = next {
+            c = nc;
+        }
     }
     out
 }
