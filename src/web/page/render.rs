@@ -41,10 +41,18 @@ pub(super) fn comfort_table_html(labels: [&str; 2]) -> String {
         dom::escape(labels[1])
     );
     for (row, label) in COMFORT_ROWS.iter().enumerate() {
-        let _ = write!(
-            html,
-            r#"<tr><th>{label}</th><td id="comfort-{row}-0"></td><td id="comfort-{row}-1"></td></tr>"#
-        );
+        // The rows of numbers hold their markup here, so that a frame changes only their text
+        // (`comfort-{row}-{k}-v`, with the unit around it): new markup each frame would be
+        // styled and laid out anew.
+        let cell = |k: usize| match row {
+            0 | 1 | 4 => format!(r#"<td id="comfort-{row}-{k}"><span id="comfort-{row}-{k}-v"></span></td>"#),
+            2 => format!(r#"<td id="comfort-{row}-{k}"><b><span id="comfort-{row}-{k}-v"></span> m/s²</b></td>"#),
+            3 => format!(
+                r#"<td id="comfort-{row}-{k}"><span id="comfort-{row}-{k}-v"></span> m/s<sup>1.75</sup></td>"#
+            ),
+            _ => format!(r#"<td id="comfort-{row}-{k}"></td>"#),
+        };
+        let _ = write!(html, r#"<tr><th>{label}</th>{}{}</tr>"#, cell(0), cell(1));
     }
     html.push_str(
         "</tbody></table><p class=\"note bands\">ISO 2631-1 Annex C comfort reactions (m/s², the bands overlap): ",
@@ -229,24 +237,37 @@ impl Page {
         };
         for k in 0..2 {
             let a = peak(&cr[k]);
-            let crest = if cf[k].crest_warning {
-                format!(
-                    r#"<span class="alarm">{:.1} ⚠ above 9: the RMS method is not adequate, judge by MTVV and VDV</span>"#,
-                    cf[k].crest_factor
-                )
-            } else {
-                format!("{:.1} (≤ 9)", cf[k].crest_factor)
-            };
-            let cells = [
+            let warn = cf[k].crest_warning;
+            // Rows of numbers: text only (the units are in the table's markup).
+            let texts = [
                 format!("{a:.2} m/s² ({:.2} g)", a / crate::G),
                 format!("{:.3} m/s²", cf[k].a_w_ms2),
-                format!("<b>{:.3} m/s²</b>", cf[k].mtvv_ms2),
-                format!("{:.3} m/s<sup>1.75</sup>", cf[k].vdv_ms175),
-                crest,
+                format!("{:.3}", cf[k].mtvv_ms2),
+                format!("{:.3}", cf[k].vdv_ms175),
+                if warn {
+                    format!(
+                        "{:.1} ⚠ above 9: the RMS method is not adequate, judge by MTVV and VDV",
+                        cf[k].crest_factor
+                    )
+                } else {
+                    format!("{:.1} (≤ 9)", cf[k].crest_factor)
+                },
+            ];
+            for (row, text) in texts.iter().enumerate() {
+                set_text(&format!("comfort-{row}-{k}-v"), text);
+            }
+            if let Some(e) = by_id::<Element>(&format!("comfort-4-{k}")) {
+                if e.class_list().contains("alarm") != warn {
+                    let _ = e.class_list().toggle_with_force("alarm", warn);
+                }
+            }
+            // The band rows change only when a figure crosses a band's edge.
+            let bands = [
                 bands_html(&cf[k].reactions_mtvv),
                 bands_html(&cf[k].reactions),
             ];
-            for (row, html) in cells.into_iter().enumerate() {
+            for (i, html) in bands.into_iter().enumerate() {
+                let row = texts.len() + i;
                 let slot = 2 * row + k;
                 if self.comfort_cells.get(slot) == Some(&html) {
                     continue;
