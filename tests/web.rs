@@ -77,6 +77,91 @@ fn the_sweep_chart_renders_into_a_canvas_in_the_dom() {
     .is_err());
 }
 
+/// A 2 px × 200 px test canvas in the document, with its 2D context.
+fn line_canvas(id: &str) -> (web_sys::HtmlCanvasElement, web_sys::CanvasRenderingContext2d) {
+    let doc = web_sys::window().unwrap().document().unwrap();
+    let c: web_sys::HtmlCanvasElement = doc.create_element("canvas").unwrap().dyn_into().unwrap();
+    c.set_id(id);
+    c.set_width(200);
+    c.set_height(200);
+    doc.body().unwrap().append_child(&c).unwrap();
+    let ctx = c.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+    (c, ctx)
+}
+
+/// Darkness (255 − red) of every pixel of a 200 × 200 canvas, row by row.
+fn darkness(ctx: &web_sys::CanvasRenderingContext2d) -> Vec<f64> {
+    let data = ctx.get_image_data(0.0, 0.0, 200.0, 200.0).unwrap().data();
+    data.chunks(4).map(|p| 255.0 - f64::from(p[0])).collect()
+}
+
+/// Per inked column in 40..160, the ink-weighted mean row and the ink's spread (RMS about
+/// it), px: their averages over those columns, and the ink of the whole canvas.
+fn line_position_and_width(ink: &[f64]) -> (f64, f64, f64) {
+    let (mut pos, mut width, mut n) = (0.0, 0.0, 0.0);
+    for x in 40..160 {
+        let col: Vec<(f64, f64)> = (0..200).map(|y| (y as f64, ink[y * 200 + x])).collect();
+        let m: f64 = col.iter().map(|c| c.1).sum();
+        if m <= 0.0 {
+            continue;
+        }
+        let mean = col.iter().map(|c| c.0 * c.1).sum::<f64>() / m;
+        let var = col.iter().map(|c| (c.0 - mean).powi(2) * c.1).sum::<f64>() / m;
+        pos += mean;
+        width += var.sqrt();
+        n += 1.0;
+    }
+    (pos / n, width / n, ink.iter().sum())
+}
+
+#[wasm_bindgen_test]
+fn an_opaque_two_pixel_line_covers_what_a_plain_two_pixel_stroke_covers() {
+    use plotters::prelude::*;
+    // The page's backend draws an opaque 2 px line as four 1 px strokes half a pixel apart
+    // (src/web/canvas.rs); it must put its ink where the browser's own 2 px stroke does (mean
+    // position within 0.05 px) and about as much of it: a 2 × 2 brush is heavier on a slant
+    // (measured in headless Chromium: spread up to 11 %, ink up to 17 % more at slopes of
+    // 1/4 to 3/4, the same when level or near 45°), so within 15 % and 20 %.
+    let lines: [[(i32, i32); 2]; 8] = [
+        [(10, 100), (190, 100)],
+        [(10, 78), (190, 123)],
+        [(10, 60), (190, 140)],
+        [(10, 150), (190, 30)],
+        [(10, 168), (190, 33)],
+        [(10, 20), (190, 190)],
+        [(10, 10), (190, 199)],
+        [(60, 10), (140, 190)],
+    ];
+    for (i, l) in lines.iter().enumerate() {
+        let (brush, _) = line_canvas(&format!("brush-line-{i}"));
+        {
+            let be = hump::web::canvas::FastCanvas::new(brush.clone()).unwrap();
+            let area = be.into_drawing_area();
+            area.fill(&WHITE).unwrap();
+            area.draw(&PathElement::new(l.to_vec(), BLACK.stroke_width(2)))
+                .unwrap();
+            area.present().unwrap();
+        }
+        let bctx: web_sys::CanvasRenderingContext2d =
+            brush.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+        let (_, plain) = line_canvas(&format!("plain-line-{i}"));
+        plain.set_fill_style_str("#fff");
+        plain.fill_rect(0.0, 0.0, 200.0, 200.0);
+        plain.set_stroke_style_str("#000");
+        plain.set_line_width(2.0);
+        plain.begin_path();
+        plain.move_to(f64::from(l[0].0), f64::from(l[0].1));
+        plain.line_to(f64::from(l[1].0), f64::from(l[1].1));
+        plain.stroke();
+        let (bp, bw, bt) = line_position_and_width(&darkness(&bctx));
+        let (pp, pw, pt) = line_position_and_width(&darkness(&plain));
+        assert!(bt > 0.0 && pt > 0.0, "line {i}: no ink");
+        assert!((bp - pp).abs() < 0.05, "line {i}: brush at row {bp:.3}, stroke at {pp:.3}");
+        assert!((bw / pw - 1.0).abs() < 0.15, "line {i}: spread {bw:.3} against {pw:.3} px");
+        assert!((bt / pt - 1.0).abs() < 0.2, "line {i}: ink {bt:.0} against {pt:.0}");
+    }
+}
+
 fn design_with_options() -> Design {
     use hump::design::TireFilter;
     use hump::sim::unilateral::Contact;

@@ -18,7 +18,8 @@
 //!   with a fifth of the vertices (and of the calls into the browser).
 //! - **A 2 px line is four hairlines.** An opaque line of width 2 (the charts' data series) is
 //!   stroked as four 1 px lines offset by half a pixel each way, a 2 × 2 brush: the same line
-//!   to the eye, but a 1 px stroke takes the rasteriser's hairline path, and a software canvas
+//!   to the eye (in the same place; a slanted one carries up to a sixth more ink, tested in
+//!   tests/web.rs), but a 1 px stroke takes the rasteriser's hairline path, and a software canvas
 //!   spent 2.5 of the time histories' 4 ms of raster per frame on its 2 px strokes (measured in
 //!   headless Chromium: 4.1 → 2.4 ms). Translucent lines keep the plain stroke (overlapping
 //!   hairlines would darken them).

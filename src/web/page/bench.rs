@@ -41,7 +41,7 @@ const BENCH_WARMUP_STEPS: i64 = 3;
 
 /// The promise behind `humpBench(steps)`: `steps` scripted `input` events on `a1`, one per
 /// frame, each dispatched from a frame callback (as a real drag's events arrive once per
-/// frame), after [`BENCH_WARMUP_STEPS`] unmeasured ones. Per step three times from just before
+/// frame), after `BENCH_WARMUP_STEPS` (3) unmeasured ones. Per step three times from just before
 /// the event:
 ///
 /// - `p50_ms`/`p95_ms`/`max_ms`: until every view near the viewport has been repainted with
