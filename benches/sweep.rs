@@ -11,6 +11,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use hump::chart::{self, History};
 use hump::metrics::travel::LinearTravel;
 use hump::metrics::{speed_grid, Evaluator};
 use hump::model::Vehicle;
@@ -20,7 +21,6 @@ use plotters::prelude::*;
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
 };
-use hump::chart::{self, History};
 
 fn time<F: FnMut()>(label: &str, iters: usize, mut f: F) -> f64 {
     // `cargo bench --bench sweep -- <text>` runs only the benchmarks whose label holds <text>
@@ -164,16 +164,14 @@ fn main() {
         "page time histories drawn: 6 panels of 450 x 187 px (no raster)",
         50,
         || {
-            {
-                let area: DrawingArea<_, Shift> = NullBackend { size: (900, 560) }.into_drawing_area();
-                let cells = area.split_evenly((3, 2));
-                let kinds = [History::SeatAcc, History::TireLoads, History::Gap];
-                for (row, what) in kinds.iter().enumerate() {
-                    for (k, c) in watched.iter().enumerate() {
-                        let color = if k == 0 { chart::CAR } else { chart::TRUCK };
-                        let ch = chart::history_chart(*what, "car", color, c, Some(1.0));
-                        black_box(chart::draw_xy(&cells[row * 2 + k], &ch).expect("draw"));
-                    }
+            let area: DrawingArea<_, Shift> = NullBackend { size: (900, 560) }.into_drawing_area();
+            let cells = area.split_evenly((3, 2));
+            let kinds = [History::SeatAcc, History::TireLoads, History::Gap];
+            for (row, what) in kinds.iter().enumerate() {
+                for (k, c) in watched.iter().enumerate() {
+                    let color = if k == 0 { chart::CAR } else { chart::TRUCK };
+                    let ch = chart::history_chart(*what, "car", color, c, Some(1.0));
+                    black_box(chart::draw_xy(&cells[row * 2 + k], &ch).expect("draw"));
                 }
             }
         },

@@ -78,7 +78,12 @@ fn the_sweep_chart_renders_into_a_canvas_in_the_dom() {
 }
 
 /// A 2 px × 200 px test canvas in the document, with its 2D context.
-fn line_canvas(id: &str) -> (web_sys::HtmlCanvasElement, web_sys::CanvasRenderingContext2d) {
+fn line_canvas(
+    id: &str,
+) -> (
+    web_sys::HtmlCanvasElement,
+    web_sys::CanvasRenderingContext2d,
+) {
     let doc = web_sys::window().unwrap().document().unwrap();
     let c: web_sys::HtmlCanvasElement = doc.create_element("canvas").unwrap().dyn_into().unwrap();
     c.set_id(id);
@@ -142,8 +147,12 @@ fn an_opaque_two_pixel_line_covers_what_a_plain_two_pixel_stroke_covers() {
                 .unwrap();
             area.present().unwrap();
         }
-        let bctx: web_sys::CanvasRenderingContext2d =
-            brush.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+        let bctx: web_sys::CanvasRenderingContext2d = brush
+            .get_context("2d")
+            .unwrap()
+            .unwrap()
+            .dyn_into()
+            .unwrap();
         let (_, plain) = line_canvas(&format!("plain-line-{i}"));
         plain.set_fill_style_str("#fff");
         plain.fill_rect(0.0, 0.0, 200.0, 200.0);
@@ -156,9 +165,18 @@ fn an_opaque_two_pixel_line_covers_what_a_plain_two_pixel_stroke_covers() {
         let (bp, bw, bt) = line_position_and_width(&darkness(&bctx));
         let (pp, pw, pt) = line_position_and_width(&darkness(&plain));
         assert!(bt > 0.0 && pt > 0.0, "line {i}: no ink");
-        assert!((bp - pp).abs() < 0.05, "line {i}: brush at row {bp:.3}, stroke at {pp:.3}");
-        assert!((bw / pw - 1.0).abs() < 0.15, "line {i}: spread {bw:.3} against {pw:.3} px");
-        assert!((bt / pt - 1.0).abs() < 0.2, "line {i}: ink {bt:.0} against {pt:.0}");
+        assert!(
+            (bp - pp).abs() < 0.05,
+            "line {i}: brush at row {bp:.3}, stroke at {pp:.3}"
+        );
+        assert!(
+            (bw / pw - 1.0).abs() < 0.15,
+            "line {i}: spread {bw:.3} against {pw:.3} px"
+        );
+        assert!(
+            (bt / pt - 1.0).abs() < 0.2,
+            "line {i}: ink {bt:.0} against {pt:.0}"
+        );
     }
 }
 

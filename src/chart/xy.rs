@@ -231,10 +231,7 @@ pub fn draw_xy<DB: DrawingBackend>(
                     .draw_series(DashedLineSeries::new(seg, 8, 5, color.stroke_width(wd)))
                     .map_err(err)?,
                 Stroke::Points(r) => ctx
-                    .draw_series(
-                        seg
-                            .map(|p| Circle::new(p, r, color.filled()).into_dyn()),
-                    )
+                    .draw_series(seg.map(|p| Circle::new(p, r, color.filled()).into_dyn()))
                     .map_err(err)?,
             };
         }

@@ -13,11 +13,11 @@
 //! Layout: `dom` (DOM helpers), `ids` (the element ids several files name), [`canvas`] (the
 //! plotters backend, public for the browser tests), `page` (the page's one owner, `Page`, with
 //! one file per job under `page/`: frame, compute, render, events, persist, export, bench),
-//! [`coeffs`] (the draggable bar chart of the coefficients), [`optimize`] (the optimize panel: weights, GA/DE,
-//! convergence chart; it gets an `optimize::Host` at mount and never imports the page),
-//! [`worker`] (the Web Worker that runs the optimizer: the same module instantiated a second
-//! time). What a frame does is decided by the core's [`crate::design::scheduler`]; the sweep
-//! filled in over frames is [`crate::metrics::progressive`].
+//! [`coeffs`] (the draggable bar chart of the coefficients), [`optimize`] (the optimize panel:
+//! weights, GA/DE, convergence chart; it gets an `optimize::Host` at mount and never imports
+//! the page), [`worker`] (the Web Worker that runs the optimizer: the same module instantiated
+//! a second time). What a frame does is decided by the core's [`crate::design::scheduler`];
+//! the sweep filled in over frames is [`crate::metrics::progressive`].
 
 pub mod canvas;
 pub mod coeffs;

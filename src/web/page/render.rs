@@ -45,8 +45,12 @@ pub(super) fn comfort_table_html(labels: [&str; 2]) -> String {
         // (`comfort-{row}-{k}-v`, with the unit around it): new markup each frame would be
         // styled and laid out anew.
         let cell = |k: usize| match row {
-            0 | 1 | 4 => format!(r#"<td id="comfort-{row}-{k}"><span id="comfort-{row}-{k}-v"></span></td>"#),
-            2 => format!(r#"<td id="comfort-{row}-{k}"><b><span id="comfort-{row}-{k}-v"></span> m/s²</b></td>"#),
+            0 | 1 | 4 => {
+                format!(r#"<td id="comfort-{row}-{k}"><span id="comfort-{row}-{k}-v"></span></td>"#)
+            }
+            2 => format!(
+                r#"<td id="comfort-{row}-{k}"><b><span id="comfort-{row}-{k}-v"></span> m/s²</b></td>"#
+            ),
             3 => format!(
                 r#"<td id="comfort-{row}-{k}"><span id="comfort-{row}-{k}-v"></span> m/s<sup>1.75</sup></td>"#
             ),
