@@ -17,6 +17,7 @@ pub mod link;
 pub mod optimize;
 pub mod scheduler;
 pub mod verdict;
+pub mod workspace;
 
 use crate::bounds;
 use crate::chart::Figure;

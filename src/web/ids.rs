@@ -62,3 +62,25 @@ pub const CAL_MISFIT: &str = "cal-misfit";
 pub const CAL_NOTES: &str = "cal-notes";
 /// The calibrate section's "Use this vehicle" button.
 pub const CAL_USE: &str = "cal-use";
+
+/// The input fields that are not part of the design but are kept across reloads
+/// (`design::workspace`): the string-gauge readings and their unit, y0 and spacing, and the
+/// calibrate section's lane, record, hump, speed and run settings. The lane comes before the
+/// fields that depend on it.
+pub const WORKSPACE_FIELDS: [&str; 12] = [
+    "gauge-text",
+    "gauge-unit",
+    "gauge-y0",
+    "gauge-spacing",
+    CAL_LANE,
+    CAL_TEXT,
+    CAL_HUMP,
+    CAL_SPEED,
+    CAL_GENERATIONS,
+    CAL_POPULATION,
+    CAL_POLISH,
+    CAL_SEED,
+];
+
+/// The sections whose inputs and changes save the workspace.
+pub const WORKSPACE_SECTIONS: [&str; 2] = ["gauge", "calibrate"];

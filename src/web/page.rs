@@ -152,6 +152,10 @@ struct Page {
     persist_timer: Option<i32>,
     /// The last save to localStorage failed (said once; the link keeps the design).
     storage_failed: bool,
+    /// The pending save of the input sections' fields (`design::workspace`).
+    workspace_timer: Option<i32>,
+    /// The last save of those fields failed (said once).
+    workspace_failed: bool,
     /// Per lane: the edited vehicle that picking a preset replaced, until it is restored or
     /// the lane is edited again (nothing the user made is lost to a pick).
     replaced: [Option<crate::design::Lane>; 2],
@@ -184,6 +188,7 @@ thread_local! {
     static APP: RefCell<Option<Page>> = const { RefCell::new(None) };
     static FRAME_CB: Callback<f64> = const { RefCell::new(None) };
     static PERSIST_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
+    static WORKSPACE_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
 }
 
 /// Work handed to the app while it was busy, run in order when it is free.
@@ -264,11 +269,20 @@ pub fn mount() -> Result<(), JsValue> {
             });
         }))
     });
+    WORKSPACE_CB.with(|c| {
+        *c.borrow_mut() = Some(Closure::new(|| {
+            on_app(|app| {
+                app.workspace_timer = None;
+                app.save_workspace();
+            });
+        }))
+    });
     build_static_controls();
     build_verdict_controls();
     wire();
     wire_tolerance();
     wire_calibrate();
+    wire_workspace();
     observe_canvas_sizes()?;
     observe_views()?;
     with_app(|app| {
@@ -277,6 +291,7 @@ pub fn mount() -> Result<(), JsValue> {
         app.sync_verdict_controls();
         app.build_vehicle_editors();
         app.build_calibrate_free();
+        app.restore_workspace();
         app.compute_and_draw();
     });
     message(&note);
@@ -361,6 +376,8 @@ impl Page {
             phases: Vec::new(),
             persist_timer: None,
             storage_failed: false,
+            workspace_timer: None,
+            workspace_failed: false,
             replaced: [None, None],
             travel: [None, None],
             bottoming: [None, None],

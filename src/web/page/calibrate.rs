@@ -156,7 +156,7 @@ pub(super) fn wire_calibrate() {
 
 impl Page {
     /// The free-parameter keys whose boxes are ticked.
-    fn ticked_keys(&self) -> Vec<String> {
+    pub(super) fn ticked_keys(&self) -> Vec<String> {
         self.calibrate
             .free_keys
             .iter()
@@ -166,6 +166,15 @@ impl Page {
             })
             .cloned()
             .collect()
+    }
+
+    /// Ticks exactly the free-parameter boxes whose keys are in `keys` (the kept inputs).
+    pub(super) fn tick_free(&self, keys: &[String]) {
+        for key in &self.calibrate.free_keys {
+            if let Some(c) = by_id::<HtmlInputElement>(&format!("{}-{key}", ids::CAL_FREE)) {
+                c.set_checked(keys.iter().any(|t| t == key));
+            }
+        }
     }
 
     /// The lane the section calibrates.

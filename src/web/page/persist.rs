@@ -1,6 +1,8 @@
-//! Persisting: the design from the link or localStorage at start, and saving it after changes.
+//! Persisting: the design from the link or localStorage at start, and saving it after changes;
+//! the input sections' fields (`design::workspace`), kept in localStorage only.
 
 use super::*;
+use crate::design::workspace::{Workspace, WORKSPACE_KEY};
 
 /// The design of the link, else the saved one, else the default; with a note on what failed.
 pub(super) fn initial_design() -> (Design, String) {
@@ -103,6 +105,176 @@ impl Page {
                 message(&format!(
                     "This browser refused to save the design ({e}). It is kept in the link: \
                      copy the link (or export the JSON) to keep it."
+                ));
+            }
+            _ => {}
+        }
+    }
+}
+
+// ---------- the input sections' fields (design::workspace) ----------
+
+/// The text of a kept field: a text box's, an input's or a select's value.
+fn field_value(id: &str) -> Option<String> {
+    let e = by_id::<Element>(id)?;
+    if let Some(t) = e.dyn_ref::<HtmlTextAreaElement>() {
+        return Some(t.value());
+    }
+    if let Some(i) = e.dyn_ref::<HtmlInputElement>() {
+        return Some(i.value());
+    }
+    e.dyn_ref::<HtmlSelectElement>()
+        .map(HtmlSelectElement::value)
+}
+
+/// Puts a kept text back into its field. A select takes it only if it still offers that
+/// value (it keeps its own otherwise); false when the field did not take it.
+fn set_field(id: &str, value: &str) -> bool {
+    let Some(e) = by_id::<Element>(id) else {
+        return false;
+    };
+    if let Some(t) = e.dyn_ref::<HtmlTextAreaElement>() {
+        t.set_value(value);
+        return true;
+    }
+    if let Some(i) = e.dyn_ref::<HtmlInputElement>() {
+        i.set_value(value);
+        return true;
+    }
+    if let Some(s) = e.dyn_ref::<HtmlSelectElement>() {
+        let was = s.value();
+        s.set_value(value);
+        if s.value() != value {
+            s.set_value(&was);
+            return false;
+        }
+        return true;
+    }
+    false
+}
+
+/// The kept fields' text, if any; Err names why it cannot be read.
+fn read_workspace() -> Result<Option<Workspace>, String> {
+    let Some(w) = dom::window() else {
+        return Ok(None);
+    };
+    let storage = w
+        .local_storage()
+        .map_err(|e| js_error(&e))?
+        .ok_or("no localStorage")?;
+    match storage.get_item(WORKSPACE_KEY).map_err(|e| js_error(&e))? {
+        None => Ok(None),
+        Some(text) => Workspace::from_json(&text).map(Some),
+    }
+}
+
+/// Saves the workspace 400 ms after an input or a change in its sections.
+pub(super) fn wire_workspace() {
+    for id in ids::WORKSPACE_SECTIONS {
+        for event in ["input", "change"] {
+            dom::listen_id(id, event, |_| on_app(|app| app.schedule_workspace_save()));
+        }
+    }
+}
+
+impl Page {
+    /// Puts the kept fields back (at start, after the calibrate section's controls are built):
+    /// the texts as they were typed, the lane's free parameters rebuilt and ticked as they
+    /// were. Nothing is fitted or run; the status lines say what came back.
+    pub(super) fn restore_workspace(&mut self) {
+        let ws = match read_workspace() {
+            Ok(Some(ws)) => ws,
+            Ok(None) => return,
+            Err(e) => {
+                // The storage itself failing is said by the design's restore.
+                if !e.contains("localStorage") {
+                    message(&format!(
+                        "The readings and the calibrate section's inputs of the last visit could not be read ({e}); they start empty."
+                    ));
+                }
+                return;
+            }
+        };
+        let mut lost = Vec::new();
+        for id in ids::WORKSPACE_FIELDS {
+            if let Some(v) = ws.field(id) {
+                if !set_field(id, v) {
+                    lost.push(id);
+                }
+            }
+            if id == ids::CAL_LANE {
+                self.build_calibrate_free();
+            }
+        }
+        self.tick_free(&ws.ticked);
+        if ws
+            .field(ids::CAL_TEXT)
+            .is_some_and(|t| !t.trim().is_empty())
+        {
+            set_text(
+                ids::CAL_STATUS,
+                "The record and settings of the last visit are back; press Run.",
+            );
+        }
+        if ws.field("gauge-text").is_some_and(|t| !t.trim().is_empty()) {
+            set_text(
+                "gauge-report",
+                "The readings of the last visit are back; press \u{201c}Fit the readings\u{201d}.",
+            );
+        }
+        if !lost.is_empty() {
+            message(&format!(
+                "Kept inputs this page no longer offers were left out: {}.",
+                lost.join(", ")
+            ));
+        }
+    }
+
+    pub(super) fn schedule_workspace_save(&mut self) {
+        let Some(w) = dom::window() else { return };
+        if let Some(t) = self.workspace_timer.take() {
+            w.clear_timeout_with_handle(t);
+        }
+        WORKSPACE_CB.with(|c| {
+            if let Some(cb) = c.borrow().as_ref() {
+                self.workspace_timer = w
+                    .set_timeout_with_callback_and_timeout_and_arguments_0(
+                        cb.as_ref().unchecked_ref(),
+                        400,
+                    )
+                    .ok();
+            }
+        });
+    }
+
+    /// Writes the kept fields to localStorage; a failure (storage off or full) is said once.
+    pub(super) fn save_workspace(&mut self) {
+        let Some(w) = dom::window() else { return };
+        let mut ws = Workspace::default();
+        for id in ids::WORKSPACE_FIELDS {
+            if let Some(v) = field_value(id) {
+                ws.fields.insert(id.to_string(), v);
+            }
+        }
+        ws.ticked = self.ticked_keys();
+        let saved = w
+            .local_storage()
+            .map_err(|e| js_error(&e))
+            .and_then(|s| s.ok_or_else(|| "no localStorage".to_string()))
+            .and_then(|s| {
+                s.set_item(WORKSPACE_KEY, &ws.to_json())
+                    .map_err(|e| js_error(&e))
+            });
+        match (saved, self.workspace_failed) {
+            (Ok(()), true) => {
+                self.workspace_failed = false;
+                message("The readings and the calibrate section's inputs are kept in this browser again.");
+            }
+            (Err(e), false) => {
+                self.workspace_failed = true;
+                message(&format!(
+                    "This browser refused to keep the readings and the calibrate section's inputs ({e}): \
+                     they are lost on a reload. Save the record as a file to keep it."
                 ));
             }
             _ => {}

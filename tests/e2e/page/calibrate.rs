@@ -192,6 +192,9 @@ impl Run<'_> {
             Ok(v) => say(&format!("e2e:       {v}")),
             Err(e) => problems.push(e),
         }
+        if let Err(e) = self.inputs_survive_a_reload(&csv).await {
+            problems.push(e);
+        }
         if std::env::var_os("HUMP_E2E_CAL_BENCH").is_some() {
             self.time_default_calibration(&csv).await?;
         }
@@ -202,6 +205,92 @@ impl Run<'_> {
         )
         .await?;
         self.click("reset-all").await?;
+        super::join(problems)
+    }
+
+    /// What was typed into the readings box and the calibrate section (not part of the design)
+    /// comes back after a reload: the record, the seed, the generations, the ticks, the
+    /// readings; nothing is fitted or run until asked, and the status lines say so.
+    async fn inputs_survive_a_reload(&self, csv: &str) -> Step {
+        let b = self.browser;
+        let readings = "120\n118\n110\n104\n110\n118\n120";
+        self.set_value("gauge-text", readings, &["input"]).await?;
+        self.set_value("cal-seed", "7", &["change"]).await?;
+        b.js(
+            "tick c_sf alone, as a click would",
+            "for (const c of document.querySelectorAll('#cal-free input[type=checkbox]')) {\
+               c.checked = c.value === 'c_sf';\
+               c.dispatchEvent(new Event('change', {bubbles: true}));\
+             }\
+             return true;",
+            vec![],
+        )
+        .await?;
+        b.wait_until(
+            "the inputs to be kept",
+            "const t = localStorage.getItem('hump-workspace');\
+             return t && t.includes('\"cal-seed\":\"7\"') && t.includes('\"c_sf\"') ? t.length : null;",
+            vec![],
+            MAX_WAIT,
+        )
+        .await?;
+        b.reload().await?;
+        self.settle().await?;
+        let kept = b
+            .js(
+                "read the inputs after the reload",
+                "const v = id => document.getElementById(id).value;\
+                 return { text: v('cal-text'), seed: v('cal-seed'), gens: v('cal-generations'),\
+                   ticked: [...document.querySelectorAll('#cal-free input:checked')].map(c => c.value),\
+                   gauge: v('gauge-text'),\
+                   status: document.getElementById('cal-status').textContent,\
+                   report: document.getElementById('gauge-report').textContent };",
+                vec![],
+            )
+            .await?;
+        say(&format!(
+            "e2e:       after a reload: seed {}, generations {}, ticked {}, record of {} characters; {}",
+            kept["seed"],
+            kept["gens"],
+            kept["ticked"],
+            kept["text"].as_str().map_or(0, str::len),
+            kept["status"]
+        ));
+        let mut problems = Vec::new();
+        if kept["text"].as_str() != Some(csv) {
+            problems.push("the record was not kept".to_string());
+        }
+        if kept["seed"] != "7" || kept["gens"] != "40" {
+            problems.push(format!(
+                "seed {} and generations {}",
+                kept["seed"], kept["gens"]
+            ));
+        }
+        if kept["ticked"] != serde_json::json!(["c_sf"]) {
+            problems.push(format!("ticked {}", kept["ticked"]));
+        }
+        if kept["gauge"].as_str() != Some(readings) {
+            problems.push(format!("the readings read {}", kept["gauge"]));
+        }
+        if !kept["status"]
+            .as_str()
+            .is_some_and(|s| s.starts_with("The record and settings of the last visit are back"))
+            || !kept["report"]
+                .as_str()
+                .is_some_and(|s| s.starts_with("The readings of the last visit are back"))
+        {
+            problems.push(format!("status {} / {}", kept["status"], kept["report"]));
+        }
+        // Leave nothing behind for the checks after this one.
+        b.js(
+            "forget the kept inputs",
+            "localStorage.removeItem('hump-workspace');\
+             document.getElementById('gauge-text').value = '';\
+             document.getElementById('gauge-report').textContent = '';\
+             document.getElementById('calibrate').open = true; return true;",
+            vec![],
+        )
+        .await?;
         super::join(problems)
     }
 
