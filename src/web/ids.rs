@@ -65,21 +65,21 @@ pub const CAL_USE: &str = "cal-use";
 
 /// The input fields that are not part of the design but are kept across reloads
 /// (`design::workspace`): the string-gauge readings and their unit, y0 and spacing, and the
-/// calibrate section's lane, record, hump, speed and run settings. The lane comes before the
-/// fields that depend on it.
-pub const WORKSPACE_FIELDS: [&str; 12] = [
-    "gauge-text",
-    "gauge-unit",
-    "gauge-y0",
-    "gauge-spacing",
-    CAL_LANE,
-    CAL_TEXT,
-    CAL_HUMP,
-    CAL_SPEED,
-    CAL_GENERATIONS,
-    CAL_POPULATION,
-    CAL_POLISH,
-    CAL_SEED,
+/// calibrate section's lane, record, hump, speed and run settings, each with the name a
+/// message gives it. The lane comes before the fields that depend on it.
+pub const WORKSPACE_FIELDS: [(&str, &str); 12] = [
+    ("gauge-text", "the readings"),
+    ("gauge-unit", "the readings' unit"),
+    ("gauge-y0", "the readings' y0"),
+    ("gauge-spacing", "the readings' spacing"),
+    (CAL_LANE, "the calibrated lane"),
+    (CAL_TEXT, "the record"),
+    (CAL_HUMP, "the hump crossed"),
+    (CAL_SPEED, "the record's speed"),
+    (CAL_GENERATIONS, "the generations"),
+    (CAL_POPULATION, "the population"),
+    (CAL_POLISH, "the polish iterations"),
+    (CAL_SEED, "the seed"),
 ];
 
 /// The sections whose inputs and changes save the workspace.

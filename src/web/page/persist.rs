@@ -196,10 +196,10 @@ impl Page {
             }
         };
         let mut lost = Vec::new();
-        for id in ids::WORKSPACE_FIELDS {
+        for (id, name) in ids::WORKSPACE_FIELDS {
             if let Some(v) = ws.field(id) {
                 if !set_field(id, v) {
-                    lost.push(id);
+                    lost.push(format!("{name} ({v:?})"));
                 }
             }
             if id == ids::CAL_LANE {
@@ -224,7 +224,7 @@ impl Page {
         }
         if !lost.is_empty() {
             message(&format!(
-                "Kept inputs this page no longer offers were left out: {}.",
+                "Inputs kept from the last visit that this page no longer offers were left out: {}.",
                 lost.join(", ")
             ));
         }
@@ -251,7 +251,7 @@ impl Page {
     pub(super) fn save_workspace(&mut self) {
         let Some(w) = dom::window() else { return };
         let mut ws = Workspace::default();
-        for id in ids::WORKSPACE_FIELDS {
+        for (id, _) in ids::WORKSPACE_FIELDS {
             if let Some(v) = field_value(id) {
                 ws.fields.insert(id.to_string(), v);
             }
