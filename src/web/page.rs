@@ -285,16 +285,18 @@ pub fn mount() -> Result<(), JsValue> {
     wire_workspace();
     observe_canvas_sizes()?;
     observe_views()?;
-    with_app(|app| {
+    let kept = with_app(|app| {
         app.rebuild_sliders();
         app.sync_controls();
         app.sync_verdict_controls();
         app.build_vehicle_editors();
         app.build_calibrate_free();
-        app.restore_workspace();
+        let kept = app.restore_workspace();
         app.compute_and_draw();
-    });
-    message(&note);
+        kept
+    })
+    .unwrap_or_default();
+    message(format!("{note} {kept}").trim());
     Ok(())
 }
 

@@ -153,8 +153,8 @@ fn set_field(id: &str, value: &str) -> bool {
     false
 }
 
-/// The kept fields' text, if any; Err names why it cannot be read.
-fn read_workspace() -> Result<Option<Workspace>, String> {
+/// The kept fields' stored text, if any; Err names why the storage cannot be read.
+fn read_workspace() -> Result<Option<String>, String> {
     let Some(w) = dom::window() else {
         return Ok(None);
     };
@@ -162,10 +162,7 @@ fn read_workspace() -> Result<Option<Workspace>, String> {
         .local_storage()
         .map_err(|e| js_error(&e))?
         .ok_or("no localStorage")?;
-    match storage.get_item(WORKSPACE_KEY).map_err(|e| js_error(&e))? {
-        None => Ok(None),
-        Some(text) => Workspace::from_json(&text).map(Some),
-    }
+    storage.get_item(WORKSPACE_KEY).map_err(|e| js_error(&e))
 }
 
 /// Saves the workspace 400 ms after an input or a change in its sections.
@@ -180,19 +177,19 @@ pub(super) fn wire_workspace() {
 impl Page {
     /// Puts the kept fields back (at start, after the calibrate section's controls are built):
     /// the texts as they were typed, the lane's free parameters rebuilt and ticked as they
-    /// were. Nothing is fitted or run; the status lines say what came back.
-    pub(super) fn restore_workspace(&mut self) {
-        let ws = match read_workspace() {
-            Ok(Some(ws)) => ws,
-            Ok(None) => return,
+    /// were. Nothing is fitted or run; the status lines say what came back. Returns the note
+    /// for the page's message (empty when all came back, or nothing was kept).
+    pub(super) fn restore_workspace(&mut self) -> String {
+        // A storage that cannot be read at all is said by the design's restore.
+        let Ok(Some(text)) = read_workspace() else {
+            return String::new();
+        };
+        let ws = match Workspace::from_json(&text) {
+            Ok(ws) => ws,
             Err(e) => {
-                // The storage itself failing is said by the design's restore.
-                if !e.contains("localStorage") {
-                    message(&format!(
-                        "The readings and the calibrate section's inputs of the last visit could not be read ({e}); they start empty."
-                    ));
-                }
-                return;
+                return format!(
+                    "The readings and the calibrate section's inputs of the last visit could not be read ({e}); they start empty."
+                )
             }
         };
         let mut lost = Vec::new();
@@ -222,11 +219,13 @@ impl Page {
                 "The readings of the last visit are back; press \u{201c}Fit the readings\u{201d}.",
             );
         }
-        if !lost.is_empty() {
-            message(&format!(
+        if lost.is_empty() {
+            String::new()
+        } else {
+            format!(
                 "Inputs kept from the last visit that this page no longer offers were left out: {}.",
                 lost.join(", ")
-            ));
+            )
         }
     }
 
