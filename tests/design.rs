@@ -35,6 +35,10 @@ fn design_round_trips_through_the_url_hash() {
     assert!(hash[3..]
         .bytes()
         .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_'));
+    // The page saves the compact JSON and its hash from one serialisation.
+    let json = d.to_compact_json();
+    assert_eq!(Design::hash_of_json(&json), hash);
+    assert_eq!(Design::from_json(&json).unwrap(), d);
     assert_eq!(Design::from_hash(&hash).unwrap(), Some(d));
     assert_eq!(Design::from_hash("").unwrap(), None);
     assert_eq!(Design::from_hash("#section-2").unwrap(), None);

@@ -424,7 +424,17 @@ impl Design {
 
     /// The URL hash that carries this design: `#d=` + base64url(JSON) ([`link`]).
     pub fn to_hash(&self) -> String {
-        let json = serde_json::to_string(self).unwrap_or_default();
+        Design::hash_of_json(&self.to_compact_json())
+    }
+
+    /// The design as compact JSON: what the link encodes and the page's storage keeps.
+    pub fn to_compact_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_default()
+    }
+
+    /// The URL hash of a design's compact JSON ([`Design::to_compact_json`]): what
+    /// [`Design::to_hash`] gives, for a caller that has the JSON already (the page saves both).
+    pub fn hash_of_json(json: &str) -> String {
         format!("{HASH_PREFIX}{}", link::encode(json.as_bytes()))
     }
 

@@ -82,7 +82,9 @@ impl Page {
 
     pub(super) fn persist(&mut self) {
         let Some(w) = dom::window() else { return };
-        let hash = self.design.to_hash();
+        // Serialised once for both the link and the storage.
+        let json = self.design.to_compact_json();
+        let hash = Design::hash_of_json(&json);
         if let Ok(h) = w.history() {
             let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&hash));
         }
@@ -90,10 +92,7 @@ impl Page {
             .local_storage()
             .map_err(|e| js_error(&e))
             .and_then(|s| s.ok_or_else(|| "no localStorage".to_string()))
-            .and_then(|s| {
-                let json = serde_json::to_string(&self.design).map_err(|e| e.to_string())?;
-                s.set_item(STORAGE_KEY, &json).map_err(|e| js_error(&e))
-            });
+            .and_then(|s| s.set_item(STORAGE_KEY, &json).map_err(|e| js_error(&e)));
         // Said once per failure, not at every save: the link still holds the design.
         match (saved, self.storage_failed) {
             (Ok(()), true) => {
