@@ -5,10 +5,15 @@ dependency beyond Python's standard library (a minimal W3C WebDriver client):
         prints the page as the browser's print does (A4, 1 cm margins, the print stylesheet)
         once the verdict's speeds are in; --tolerance first runs a 100-sample tolerance run.
         Look at it with `pdftoppm -png -r 60 OUT.pdf page` (poppler-utils) and an image viewer.
-    WHERE=ID STEPS=N ALL=1 python3 scripts/page-look.py bench
+    WHERE=ID STEPS=N ALL=1 CANVAS=off python3 scripts/page-look.py bench
         scrolls #ID into view (default the sweep chart; `verdict` for the verdict panel) and
         runs window.humpBench(N, false) (default 60 steps; with ALL=1, humpBench(N, true):
-        every view simulated and drawn each frame); prints its JSON.
+        every view simulated and drawn each frame); prints its JSON. With CANVAS=off every
+        method of the 2D context but measureText and getImageData does nothing during the
+        run: what a frame costs without any canvas drawing or raster (a floor, not the page).
+    python3 scripts/page-look.py noise
+        the machine's own spread: a fixed plain-JS loop of about 17 ms run once per animation
+        frame, 120 times, in the same browser; prints its p50, p95 and max (ms).
 
 DIST (default dist) is served on a free port; chromedriver (/usr/bin/chromedriver) runs in its
 own process group, which is ended however the script ends."""
@@ -81,9 +86,27 @@ def main():
             where = os.environ.get("WHERE", "sweep")
             js("document.getElementById(arguments[0]).scrollIntoView();", [{"sweep": "sweep-chart"}.get(where, where)])
             time.sleep(2)
+            if os.environ.get("CANVAS") == "off":
+                js("""const P = CanvasRenderingContext2D.prototype;
+                      for (const name of Object.getOwnPropertyNames(P)) {
+                        const d = Object.getOwnPropertyDescriptor(P, name);
+                        if (typeof d.value !== 'function' || ['constructor', 'measureText', 'getImageData'].includes(name)) continue;
+                        P[name] = function () {};
+                      }""")
             near = js("const r = document.getElementById('verdict').getBoundingClientRect(); return [Math.round(r.top), Math.round(r.bottom), innerHeight];")
             r = jsa("const done = arguments[arguments.length - 1]; window.humpBench(%d, %s).then(r => done(JSON.stringify(r)), e => done('error ' + e));" % (steps, "true" if os.environ.get("ALL") == "1" else "false"))
             print(json.dumps({"where": where, "verdict_rect": near, "result": json.loads(r) if not r.startswith("error") else r}))
+        elif mode == "noise":
+            r = jsa("""const done = arguments[arguments.length - 1];
+                       const out = [];
+                       const work = () => { let x = 0; for (let i = 0; i < 6e6; i++) x += Math.sqrt(i); return x; };
+                       const f = () => {
+                         const t0 = performance.now(); work(); out.push(performance.now() - t0);
+                         if (out.length < 120) requestAnimationFrame(f);
+                         else { out.sort((a, b) => a - b); done([out[60], out[114], out[119]]); }
+                       };
+                       requestAnimationFrame(f);""")
+            print(json.dumps({"fixed_loop_ms": {"p50": r[0], "p95": r[1], "max": r[2]}}))
         req(base, "DELETE", s)
     finally:
         os.killpg(drv.pid, signal.SIGTERM)
