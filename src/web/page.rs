@@ -97,6 +97,10 @@ struct Page {
     sweeps: Option<[SpeedSweep; 2]>,
     liftoff: [Option<f64>; 2],
     crossings: Option<[Crossing; 2]>,
+    /// Per lane, the side view's extent over the whole watched crossing, with the
+    /// exaggeration it was taken at: what keeps the drawing's scale put while it plays. Taken
+    /// once per crossing (cleared when the crossings are), not at every frame of the playback.
+    side_extents: std::cell::Cell<Option<(f64, [chart::SideExtent; 2])>>,
     /// Enveloped roads (profile, lead-in m) per vehicle; None: point contact.
     roads: [Option<(Profile, f64)>; 2],
     /// MTVV per sweep speed (m/s²), when that figure is shown.
@@ -347,6 +351,7 @@ impl Page {
             sweeps: None,
             liftoff: [None, None],
             crossings: None,
+            side_extents: std::cell::Cell::new(None),
             roads: [None, None],
             mtvv: None,
             grid_note: String::new(),

@@ -380,6 +380,7 @@ impl Page {
             .try_into()
             .map_err(|_| "two crossings expected".to_string())?;
         self.crossings = Some([a, b]);
+        self.side_extents.set(None);
         let [a, b]: [ComfortReport; 2] = comforts
             .try_into()
             .map_err(|_| "two comfort reports expected".to_string())?;

@@ -605,6 +605,26 @@ impl Page {
         let t = self.anim_t;
         set_text("time-readout", &format!("{t:.2} s"));
         let v = self.design.settings.crossing_kmh;
+        let ex = self.design.settings.exaggeration;
+        // Over the whole crossing, so that the scale stays put while it plays.
+        let extents = match self.side_extents.get() {
+            Some((at, e)) if at == ex => e,
+            _ => {
+                let e = [0, 1].map(|k| {
+                    let c = &cr[k];
+                    chart::side_extent(
+                        &SideGeometry::of(self.vehicle(k)),
+                        &self.design.profile,
+                        c.t.iter()
+                            .zip(&c.q)
+                            .map(|(t, q)| (c.speed_ms * t, q.as_slice())),
+                        ex,
+                    )
+                });
+                self.side_extents.set(Some((ex, e)));
+                e
+            }
+        };
         if let Some(c) = canvas(ids::ANIMATION, 0.5, 360) {
             let r = draw_on(&c, |area| {
                 let halves = area.split_evenly((2, 1));
@@ -627,16 +647,6 @@ impl Page {
                         }
                     }
                     let wb = g.b1 + g.b2;
-                    let ex = self.design.settings.exaggeration;
-                    // Over the whole crossing, so that the scale stays put while it plays.
-                    let extent = chart::side_extent(
-                        &g,
-                        &self.design.profile,
-                        c.t.iter()
-                            .zip(&c.q)
-                            .map(|(t, q)| (c.speed_ms * t, q.as_slice())),
-                        ex,
-                    );
                     let view = chart::SideView {
                         geometry: &g,
                         profile: &self.design.profile,
@@ -645,7 +655,7 @@ impl Page {
                         loads_n: loads,
                         exaggeration: ex,
                         vertical_scale: 4.0,
-                        extent: Some(extent),
+                        extent: Some(extents[k]),
                         x_range: chart::side_range(&self.design.profile, wb),
                         stops: self.side_stops(k, i),
                         caption: format!(
