@@ -29,10 +29,10 @@ pub const WORKSPACE_VERSION: u32 = 1;
 pub const WORKSPACE_CHARS: usize = 4_000_000;
 
 /// The inputs, as typed.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Workspace {
-    /// Format version ([`WORKSPACE_VERSION`]).
-    #[serde(default)]
+    /// Format version ([`WORKSPACE_VERSION`]; a text without one is taken as this version).
+    #[serde(default = "current_version")]
     pub version: u32,
     /// Each kept field's text by its name (the page's element ids).
     #[serde(default)]
@@ -42,8 +42,23 @@ pub struct Workspace {
     pub ticked: Vec<String>,
 }
 
+fn current_version() -> u32 {
+    WORKSPACE_VERSION
+}
+
+impl Default for Workspace {
+    /// Nothing kept, of the current version.
+    fn default() -> Self {
+        Workspace {
+            version: WORKSPACE_VERSION,
+            fields: BTreeMap::new(),
+            ticked: Vec::new(),
+        }
+    }
+}
+
 impl Workspace {
-    /// The JSON kept in storage.
+    /// The JSON kept in storage (always of the current version).
     pub fn to_json(&self) -> String {
         let mut w = self.clone();
         w.version = WORKSPACE_VERSION;
@@ -97,8 +112,7 @@ mod tests {
         let json = w.to_json();
         assert!(json.contains(r#""version":1"#), "{json}");
         let back = Workspace::from_json(&json).unwrap();
-        assert_eq!(back.fields, w.fields);
-        assert_eq!(back.ticked, w.ticked);
+        assert_eq!(back, w);
         assert_eq!(back.field("cal-speed"), Some("3O"));
         assert_eq!(back.field("cal-seed"), None);
     }
