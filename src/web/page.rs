@@ -187,12 +187,14 @@ struct Page {
 
 /// A persistent JS callback.
 type Callback<A> = RefCell<Option<Closure<dyn FnMut(A)>>>;
+/// A persistent JS callback of a timer (no argument).
+type TimerCallback = RefCell<Option<Closure<dyn FnMut()>>>;
 
 thread_local! {
     static APP: RefCell<Option<Page>> = const { RefCell::new(None) };
     static FRAME_CB: Callback<f64> = const { RefCell::new(None) };
-    static PERSIST_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
-    static WORKSPACE_CB: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
+    static PERSIST_CB: TimerCallback = const { RefCell::new(None) };
+    static WORKSPACE_CB: TimerCallback = const { RefCell::new(None) };
 }
 
 /// Work handed to the app while it was busy, run in order when it is free.

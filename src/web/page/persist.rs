@@ -44,14 +44,72 @@ pub(super) fn initial_design() -> (Design, String) {
 /// The saved design's text, if any; Err names why the browser's storage cannot be read
 /// (storage switched off, or a sandboxed page: `localStorage` itself throws).
 fn read_storage() -> Result<Option<String>, String> {
-    let Some(w) = dom::window() else {
-        return Ok(None);
-    };
-    let storage = w
+    read_key(STORAGE_KEY)
+}
+
+/// The browser's localStorage, or why there is none.
+fn local_storage() -> Result<web_sys::Storage, String> {
+    dom::window()
+        .ok_or("no window")?
         .local_storage()
         .map_err(|e| js_error(&e))?
-        .ok_or("no localStorage")?;
-    storage.get_item(STORAGE_KEY).map_err(|e| js_error(&e))
+        .ok_or_else(|| "no localStorage".to_string())
+}
+
+/// The text stored under `key`, if any (none without a window); Err names why the storage
+/// cannot be read.
+fn read_key(key: &str) -> Result<Option<String>, String> {
+    if dom::window().is_none() {
+        return Ok(None);
+    }
+    local_storage()?.get_item(key).map_err(|e| js_error(&e))
+}
+
+/// Stores `text` under `key`; Err names why the browser refused.
+fn write_key(key: &str, text: &str) -> Result<(), String> {
+    local_storage()?
+        .set_item(key, text)
+        .map_err(|e| js_error(&e))
+}
+
+/// Says a save's outcome once per change of it: `refused` (given the error) when saving starts
+/// failing, `again` when it works again; nothing while it stays as it was. `failed` holds the
+/// last outcome.
+fn say_once(
+    failed: &mut bool,
+    saved: Result<(), String>,
+    again: &str,
+    refused: impl FnOnce(&str) -> String,
+) {
+    match (saved, *failed) {
+        (Ok(()), true) => {
+            *failed = false;
+            message(again);
+        }
+        (Err(e), false) => {
+            *failed = true;
+            message(&refused(&e));
+        }
+        _ => {}
+    }
+}
+
+/// (Re)starts the 400 ms timer `timer` of the callback in `cb`: a burst of changes saves once.
+fn debounce(timer: &mut Option<i32>, cb: &'static std::thread::LocalKey<TimerCallback>) {
+    let Some(w) = dom::window() else { return };
+    if let Some(t) = timer.take() {
+        w.clear_timeout_with_handle(t);
+    }
+    cb.with(|c| {
+        if let Some(cb) = c.borrow().as_ref() {
+            *timer = w
+                .set_timeout_with_callback_and_timeout_and_arguments_0(
+                    cb.as_ref().unchecked_ref(),
+                    400,
+                )
+                .ok();
+        }
+    });
 }
 
 /// A thrown JS value as a short text (a DOMException's name and message).
@@ -64,20 +122,7 @@ fn js_error(e: &JsValue) -> String {
 
 impl Page {
     pub(super) fn schedule_persist(&mut self) {
-        let Some(w) = dom::window() else { return };
-        if let Some(t) = self.persist_timer.take() {
-            w.clear_timeout_with_handle(t);
-        }
-        PERSIST_CB.with(|c| {
-            if let Some(cb) = c.borrow().as_ref() {
-                self.persist_timer = w
-                    .set_timeout_with_callback_and_timeout_and_arguments_0(
-                        cb.as_ref().unchecked_ref(),
-                        400,
-                    )
-                    .ok();
-            }
-        });
+        debounce(&mut self.persist_timer, &PERSIST_CB);
     }
 
     pub(super) fn persist(&mut self) {
@@ -88,26 +133,18 @@ impl Page {
         if let Ok(h) = w.history() {
             let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&hash));
         }
-        let saved = w
-            .local_storage()
-            .map_err(|e| js_error(&e))
-            .and_then(|s| s.ok_or_else(|| "no localStorage".to_string()))
-            .and_then(|s| s.set_item(STORAGE_KEY, &json).map_err(|e| js_error(&e)));
         // Said once per failure, not at every save: the link still holds the design.
-        match (saved, self.storage_failed) {
-            (Ok(()), true) => {
-                self.storage_failed = false;
-                message("The design is saved in this browser again.");
-            }
-            (Err(e), false) => {
-                self.storage_failed = true;
-                message(&format!(
+        say_once(
+            &mut self.storage_failed,
+            write_key(STORAGE_KEY, &json),
+            "The design is saved in this browser again.",
+            |e| {
+                format!(
                     "This browser refused to save the design ({e}). It is kept in the link: \
                      copy the link (or export the JSON) to keep it."
-                ));
-            }
-            _ => {}
-        }
+                )
+            },
+        );
     }
 }
 
@@ -152,18 +189,6 @@ fn set_field(id: &str, value: &str) -> bool {
     false
 }
 
-/// The kept fields' stored text, if any; Err names why the storage cannot be read.
-fn read_workspace() -> Result<Option<String>, String> {
-    let Some(w) = dom::window() else {
-        return Ok(None);
-    };
-    let storage = w
-        .local_storage()
-        .map_err(|e| js_error(&e))?
-        .ok_or("no localStorage")?;
-    storage.get_item(WORKSPACE_KEY).map_err(|e| js_error(&e))
-}
-
 /// Saves the workspace 400 ms after an input or a change in its sections.
 pub(super) fn wire_workspace() {
     for id in ids::WORKSPACE_SECTIONS {
@@ -180,7 +205,7 @@ impl Page {
     /// for the page's message (empty when all came back, or nothing was kept).
     pub(super) fn restore_workspace(&mut self) -> String {
         // A storage that cannot be read at all is said by the design's restore.
-        let Ok(Some(text)) = read_workspace() else {
+        let Ok(Some(text)) = read_key(WORKSPACE_KEY) else {
             return String::new();
         };
         let ws = match Workspace::from_json(&text) {
@@ -229,25 +254,11 @@ impl Page {
     }
 
     pub(super) fn schedule_workspace_save(&mut self) {
-        let Some(w) = dom::window() else { return };
-        if let Some(t) = self.workspace_timer.take() {
-            w.clear_timeout_with_handle(t);
-        }
-        WORKSPACE_CB.with(|c| {
-            if let Some(cb) = c.borrow().as_ref() {
-                self.workspace_timer = w
-                    .set_timeout_with_callback_and_timeout_and_arguments_0(
-                        cb.as_ref().unchecked_ref(),
-                        400,
-                    )
-                    .ok();
-            }
-        });
+        debounce(&mut self.workspace_timer, &WORKSPACE_CB);
     }
 
     /// Writes the kept fields to localStorage; a failure (storage off or full) is said once.
     pub(super) fn save_workspace(&mut self) {
-        let Some(w) = dom::window() else { return };
         let mut ws = Workspace::default();
         for (id, _) in ids::WORKSPACE_FIELDS {
             if let Some(v) = field_value(id) {
@@ -255,27 +266,16 @@ impl Page {
             }
         }
         ws.ticked = self.ticked_keys();
-        let saved = w
-            .local_storage()
-            .map_err(|e| js_error(&e))
-            .and_then(|s| s.ok_or_else(|| "no localStorage".to_string()))
-            .and_then(|s| {
-                s.set_item(WORKSPACE_KEY, &ws.to_json())
-                    .map_err(|e| js_error(&e))
-            });
-        match (saved, self.workspace_failed) {
-            (Ok(()), true) => {
-                self.workspace_failed = false;
-                message("The readings and the calibrate section's inputs are kept in this browser again.");
-            }
-            (Err(e), false) => {
-                self.workspace_failed = true;
-                message(&format!(
+        say_once(
+            &mut self.workspace_failed,
+            write_key(WORKSPACE_KEY, &ws.to_json()),
+            "The readings and the calibrate section's inputs are kept in this browser again.",
+            |e| {
+                format!(
                     "This browser refused to keep the readings and the calibrate section's inputs ({e}): \
                      they are lost on a reload. Save the record as a file to keep it."
-                ));
-            }
-            _ => {}
-        }
+                )
+            },
+        );
     }
 }
